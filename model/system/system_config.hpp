@@ -57,8 +57,9 @@ struct ContactConfig {
   bool tangential = true;          // false: normal contact only, no creep forces (energy checks)
   double youngs_modulus = 2.1e11;  // wheel and rail steel [Pa]
   double poisson_ratio = 0.28;     // [-]
-  // A second (flange) contact point found by the global search becomes a candidate event
-  // when its normal gap falls below this [m].
+  // Second contact points (docs/coupled-model.md, "Contact events"): a candidate point
+  // becomes the wheel's second active point when its normal gap falls below this (h_on) and
+  // leaves when its gap rises above twice this (h_off) [m]; > 0.
   double second_point_gap = 1e-4;
 };
 
@@ -78,6 +79,10 @@ struct SystemConfig {
 
   // Sum of all irregularities (may be null: none). Shared so that the case reader can keep it.
   std::shared_ptr<const Irregularity> irregularity;
+
+  // Uniform lateral acceleration load [m/s^2]: every body gets the constant force m a_y on
+  // its lateral DOF (+y right), e.g. a quasi-static cant-deficiency or wind load; 0 = none.
+  double lateral_acceleration = 0.0;
 
   double speed = 0.0;  // V > 0 [m/s]
   // Track x of the vehicle centre at t = 0 [m]; wheelset k sits at start_position + its

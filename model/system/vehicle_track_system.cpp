@@ -13,6 +13,7 @@
 #include "model/contact/contact_point.hpp"
 #include "model/contact/creepage.hpp"
 #include "model/contact/search.hpp"
+#include "model/contact/second_point.hpp"
 #include "model/excitation/irregularity.hpp"
 #include "model/vehicle/vehicle.hpp"
 
@@ -22,7 +23,11 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using SpMat = Eigen::SparseMatrix<double>;
 constexpr int kWheelsets = 4;
-constexpr int kContacts = 8;
+constexpr int kContacts = 8;  // wheels
+// Contact slots: slot c < 8 is the first point of wheel c, slot c + 8 its second point
+// (docs/coupled-model.md, "Contact events"); s of slot c at s0 + 4 c.
+constexpr int kSlots = 2 * kContacts;
+constexpr double kFlangeAngle = 1.0;  // contact angle of a "flange" point [rad] (docs/channels.md)
 
 Vec3 to_vec(const wheelset::Vec3& a) { return {a[0], a[1], a[2]}; }
 
@@ -68,6 +73,8 @@ void validate(const SystemConfig& c) {
                        " m does not match the tape circle at " + std::to_string(ty) + " m");
   }
   if (c.contact.friction < 0) throw InputError("contact.friction must be >= 0");
+  if (!(c.contact.second_point_gap > 0))
+    throw InputError("contact.second_point_gap must be > 0 m");
 }
 
 struct VehicleTrackSystem::Impl {
@@ -99,7 +106,20 @@ struct VehicleTrackSystem::Impl {
   // Scratch (allocated once).
   mutable Eigen::VectorXd tmp, ywork;
   mutable std::array<Eigen::VectorXd, 2> fl;  // local forces (base, perturbed)
-  mutable std::array<std::array<double, 8>, 2> gl;
+  mutable std::array<std::array<double, 16>, 2> gl;
+  // Second contact points (docs/coupled-model.md, "Contact events"): per wheel, whether
+  // slot c + 8 is active (its rows are g = 0) or frozen (its rows are s - frozen = 0), the
+  // candidate tracker, and the initial active set (restored by initial_guess()).
+  struct SecondSlot {
+    bool active = false;
+    ContactParams frozen = ContactParams::Zero();
+  };
+  mutable std::array<SecondSlot, kContacts> second{}, second_init{};
+  mutable std::array<SecondPointTracker, kContacts> trackers{};
+  SecondPointOptions sp_opt;
+  double h_on = 1e-4, h_off = 2e-4;  // activation / deactivation gaps of slot 2 [m]
+  double d_merge = 0.5e-3;           // slots closer than this on the wheel merge [m]
+  long dropped_loaded = 0;           // loaded points given up for a closer third point
 
   explicit Impl(const SystemConfig& config)
       : cfg(config),
@@ -110,24 +130,53 @@ struct VehicleTrackSystem::Impl {
 
   // Contact evaluation of contact c (ws = c/2 + 1, side = c%2). Writes the generalised
   // forces into f (indexed by the local v-rows of the wheelset), the residual g (4).
+  // c = 0..15 is a contact slot (c % 8 the wheel, c / 8 the slot).
   bool eval_contact(double t, std::span<const double> y, int c, double* f, double* g,
-                    WheelContactState* out) const;
+                    WheelContactState* out, PoseVector* pose_out = nullptr,
+                    RailPose* rail_out = nullptr) const;
+  // Forces of both slots of both wheels of ws; g: rows of slot 1 (8), then slot 2 (8).
   bool wheelset_terms(double t, std::span<const double> y, int ws, Eigen::VectorXd& f,
-                      std::array<double, 8>& g) const {
+                      std::array<double, 16>& g) const {
     f.setZero();
     for (int side = 0; side < 2; ++side)
       if (!eval_contact(t, y, 2 * (ws - 1) + side, f.data(), g.data() + 4 * side, nullptr))
         return false;
+    for (int side = 0; side < 2; ++side) {
+      const int w = 2 * (ws - 1) + side, c = kContacts + w;
+      double* gs = g.data() + 8 + 4 * side;
+      if (second[static_cast<std::size_t>(w)].active) {
+        if (!eval_contact(t, y, c, f.data(), gs, nullptr)) return false;
+      } else {
+        // Frozen slot: s - s_frozen = 0 (keeps the unknowns and the pattern fixed).
+        for (int i = 0; i < 4; ++i)
+          gs[i] = y[static_cast<std::size_t>(s0 + 4 * c + i)] -
+                  second[static_cast<std::size_t>(w)].frozen(i);
+      }
+    }
     return true;
   }
+  // Gaps of wheel w's slots and of its best candidate (tracked); false if a slot fails.
+  struct WheelGaps {
+    double a = 0, b = 1, c = 1, sep = 1;  // gap 1, gap 2 (1 m if inactive), candidate, |ds_w|
+    ContactParams sa, sb;
+    bool has_candidate = false;
+    ContactPoint cand;
+  };
+  bool wheel_gaps(double t, std::span<const double> y, int w, WheelGaps& out) const;
+  // Active-set rules of slot 2 at (t, y) (dir: root directions at an event, or null); may
+  // change the s of y. True if anything switched.
+  bool classify_second(double t, std::span<double> y, const int* dir);
+  // Active set of a given initial state (set_initial_state).
+  void classify_initial(std::span<double> y);
   void build();
   void solve_static();
 };
 
 // Contact c: dummy pose -> g(q, s); Hertz normal force on the penetration; creep law.
 bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y, int c, double* f,
-                                            double* g, WheelContactState* out) const {
-  const int ws = c / 2 + 1, side = c % 2;
+                                            double* g, WheelContactState* out, PoseVector* pose_out,
+                                            RailPose* rail_out) const {
+  const int ws = (c % kContacts) / 2 + 1, side = c % 2;
   const Side sd = side ? Side::right : Side::left;
   const WheelRailPair& pair = geom.pair(sd);
   const auto& d = rdof[static_cast<std::size_t>(ws - 1)];
@@ -170,6 +219,8 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     rail.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
   }
   const PoseVector pv = pose_vector(WheelsetPose{py, pz, proll, pyaw}, rail);
+  if (pose_out) *pose_out = pv;
+  if (rail_out) *rail_out = rail;
   const ContactParams s(
       y[static_cast<std::size_t>(s0 + 4 * c)], y[static_cast<std::size_t>(s0 + 4 * c + 1)],
       y[static_cast<std::size_t>(s0 + 4 * c + 2)], y[static_cast<std::size_t>(s0 + 4 * c + 3)]);
@@ -268,7 +319,8 @@ void VehicleTrackSystem::Impl::build() {
   nm = static_cast<int>(mode_ids.size());
   nq = nv + kWheelsets * nm;
   s0 = 2 * nq;
-  n = s0 + 4 * kContacts;
+  n = s0 + 4 * kSlots;
+  h_on = cfg.contact.second_point_gap, h_off = 2 * h_on;
   for (int j = 0; j < nm; ++j) {
     const auto& mode =
         cfg.wheelset.modal->modes[static_cast<std::size_t>(mode_ids[static_cast<std::size_t>(j)])];
@@ -323,6 +375,9 @@ void VehicleTrackSystem::Impl::build() {
   mass.makeCompressed(), damp.makeCompressed(), stiff.makeCompressed();
   fg = Eigen::VectorXd::Zero(nq);
   fg.head(nv) = vehicle.gravity();
+  // Constant lateral body forces m_b a_y (SystemConfig::lateral_acceleration).
+  for (int b = 0; b < 3 + kWheelsets; ++b)
+    fg(vehicle.body(b).index[BodyDofs::kY]) += vehicle.body_mass(b) * cfg.lateral_acceleration;
   // Local contact blocks.
   for (int k = 1; k <= kWheelsets; ++k) {
     auto& cl = cols[static_cast<std::size_t>(k - 1)];
@@ -334,7 +389,10 @@ void VehicleTrackSystem::Impl::build() {
     for (int i : vr) cl.push_back(i);
     for (int i : vr) cl.push_back(nq + i);
     for (int i = 0; i < 8; ++i) cl.push_back(s0 + 8 * (k - 1) + i);
+    for (int i = 0; i < 8; ++i) cl.push_back(s0 + 4 * kContacts + 8 * (k - 1) + i);
   }
+  // g row r (0..15: slot 1 then slot 2) of wheelset k (0-based).
+  auto grow = [&](int k, int r) { return s0 + (r < 8 ? 8 * k + r : 4 * kContacts + 8 * k + r - 8); };
   // Pattern: q-rows (I cj, -I), v-rows (K | C + cj M), contact blocks.
   std::vector<std::pair<Index, Index>> e;
   for (int i = 0; i < nq; ++i) e.emplace_back(i, i), e.emplace_back(i, nq + i);
@@ -347,7 +405,7 @@ void VehicleTrackSystem::Impl::build() {
   for (int k = 0; k < kWheelsets; ++k)
     for (int col : cols[static_cast<std::size_t>(k)]) {
       for (int r : vrows[static_cast<std::size_t>(k)]) e.emplace_back(nq + r, col);
-      for (int r = 0; r < 8; ++r) e.emplace_back(s0 + 8 * k + r, col);
+      for (int r = 0; r < 16; ++r) e.emplace_back(grow(k, r), col);
     }
   pattern = SparsityPattern::from_entries(n, n, std::move(e));
   lin_y.assign(static_cast<std::size_t>(pattern.nnz()), 0.0);
@@ -370,7 +428,7 @@ void VehicleTrackSystem::Impl::build() {
     p.clear();
     for (int col : cl) {
       for (int r : vr) p.push_back(pattern.find(nq + r, col));
-      for (int r = 0; r < 8; ++r) p.push_back(pattern.find(s0 + 8 * k + r, col));
+      for (int r = 0; r < 16; ++r) p.push_back(pattern.find(grow(k, r), col));
     }
   }
   tmp.resize(nq), ywork.resize(n);
@@ -426,8 +484,12 @@ void VehicleTrackSystem::Impl::solve_static() {
     if (set.count == 0)
       throw ModelError("static equilibrium: no contact point found on wheel " +
                        std::to_string(cidx));
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 4; ++i) {
       y_static[static_cast<std::size_t>(s0 + 4 * cidx + i)] = set.points[0].s(i);
+      // Slot 2 starts frozen at the same values (classify_second activates it if needed).
+      y_static[static_cast<std::size_t>(s0 + 4 * (kContacts + cidx) + i)] = set.points[0].s(i);
+    }
+    second[static_cast<std::size_t>(cidx)] = SecondSlot{false, set.points[0].s};
   }
   // Unknowns: q (without spin) and s.
   std::vector<int> unk;
@@ -438,20 +500,21 @@ void VehicleTrackSystem::Impl::solve_static() {
   }
   for (int i = s0; i < n; ++i) unk.push_back(i);
   const int nu = static_cast<int>(unk.size());
+  const int ng = 4 * kSlots;  // g rows (both slots)
   std::vector<double> zero(static_cast<std::size_t>(n), 0.0), res(static_cast<std::size_t>(n));
   auto eval = [&](const std::vector<double>& yy, Eigen::VectorXd& r) {
     // Equations: v-rows (with v = v' = 0) and g rows; spin rows dropped.
     Eigen::Map<const Eigen::VectorXd> q(yy.data(), nq);
     Eigen::VectorXd fv = stiff * q - fg;
-    std::array<double, 8> g{};
+    std::array<double, 16> g{};
     for (int w = 1; w <= kWheelsets; ++w) {
       Eigen::VectorXd f(static_cast<Eigen::Index>(vrows[0].size()));
       if (!wheelset_terms(0.0, yy, w, f, g)) return false;
       const auto& vr = vrows[static_cast<std::size_t>(w - 1)];
       for (std::size_t i = 0; i < vr.size(); ++i) fv(vr[i]) -= f(static_cast<Eigen::Index>(i));
-      for (int i = 0; i < 8; ++i) r(nu - 32 + 8 * (w - 1) + i) = g[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 16; ++i) r(nu - ng + 16 * (w - 1) + i) = g[static_cast<std::size_t>(i)];
     }
-    for (int i = 0; i < nu - 32; ++i) r(i) = fv(unk[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < nu - ng; ++i) r(i) = fv(unk[static_cast<std::size_t>(i)]);
     return true;
   };
   Eigen::VectorXd r(nu), r1(nu);
@@ -459,13 +522,20 @@ void VehicleTrackSystem::Impl::solve_static() {
   // Scales: forces ~ m g, lengths 1e-3.
   const double fscale = vehicle.body_mass(0) * cfg.vehicle.gravity;
   auto norm = [&](const Eigen::VectorXd& rr) {
-    return std::sqrt(rr.head(nu - 32).squaredNorm() / (fscale * fscale) +
-                     rr.tail(32).squaredNorm() / 1e-6);
+    return std::sqrt(rr.head(nu - ng).squaredNorm() / (fscale * fscale) +
+                     rr.tail(ng).squaredNorm() / 1e-6);
   };
   if (!eval(y_static, r))
     throw ModelError("static equilibrium: contact evaluation failed at the start");
   int it = 0;
-  for (; it < 60; ++it) {
+  // Newton with an active-set update of the second contact points after every step: a
+  // candidate closer than h_on becomes slot 2 (e.g. the flange under a lateral load).
+  for (; it < 80; ++it) {
+    if (it > 0) {
+      std::span<double> ys(y_static);
+      if (classify_second(0.0, ys, nullptr) && !eval(y_static, r))
+        throw ModelError("static equilibrium: contact evaluation failed after a contact switch");
+    }
     const double r0n = norm(r);
     for (int j = 0; j < nu; ++j) {
       const std::size_t uj = static_cast<std::size_t>(unk[static_cast<std::size_t>(j)]);
@@ -487,17 +557,130 @@ void VehicleTrackSystem::Impl::solve_static() {
         y_static = yt, r = r1, ok = true;
       }
     }
-    if (!ok) break;
+    if (!ok) {
+      // Stuck (e.g. a flange not yet in the active set): switch contacts if that helps.
+      std::span<double> ys(y_static);
+      if (classify_second(0.0, ys, nullptr) && eval(y_static, r)) continue;
+      break;
+    }
     if (dz.lpNorm<Eigen::Infinity>() < 1e-13) {
+      std::span<double> ys(y_static);
+      if (classify_second(0.0, ys, nullptr)) {
+        if (!eval(y_static, r)) throw ModelError("static equilibrium: contact switch failed");
+        continue;
+      }
       ++it;
       break;
     }
   }
+  second_init = second;
   static_iters = it;
   static_res = norm(r);
   if (!(static_res < 1e-6))
     throw ModelError("static equilibrium: Newton did not converge (scaled residual " +
                      std::to_string(static_res) + " after " + std::to_string(it) + " iterations)");
+}
+
+bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, int w,
+                                          WheelGaps& out) const {
+  WheelContactState st;
+  PoseVector pv;
+  RailPose rail;
+  if (!eval_contact(t, y, w, nullptr, nullptr, &st, &pv, &rail)) return false;
+  const std::size_t iw = static_cast<std::size_t>(w);
+  auto params = [&](int c) {
+    const std::size_t b = static_cast<std::size_t>(s0 + 4 * c);
+    return ContactParams(y[b], y[b + 1], y[b + 2], y[b + 3]);
+  };
+  out.a = st.gap, out.sa = params(w), out.sb = params(kContacts + w);
+  double ex[2] = {out.sa[0], out.sb[0]};
+  int nex = 1;
+  out.b = 1.0, out.sep = 1.0;
+  if (second[iw].active) {
+    WheelContactState sb;
+    if (!eval_contact(t, y, kContacts + w, nullptr, nullptr, &sb)) return false;
+    out.b = sb.gap, out.sep = std::abs(out.sa[0] - out.sb[0]);
+    nex = 2;
+  }
+  const WheelRailPair& pair = geom.pair(w % 2 ? Side::right : Side::left);
+  out.c = trackers[iw].update(pair, pv, rail, std::span<const double>(ex, static_cast<std::size_t>(nex)),
+                              sp_opt, &out.cand);
+  out.has_candidate = trackers[iw].count() > 0;
+  return true;
+}
+
+// Active-set rules of the second contact slot (docs/coupled-model.md, "Contact events"),
+// applied at an event (dir = root directions) or in the static solve (dir = null):
+//   slot 2 off, candidate gap < h_on              -> slot 2 takes the candidate;
+//   slot 2 on,  its gap > h_off                   -> slot 2 off (frozen);
+//   slot 2 on,  slot 1 gap > h_off                -> slot 1 takes slot 2's point, slot 2 off;
+//   slot 2 on,  the two points within d_merge     -> merged into slot 1 (the smaller gap);
+//   slot 2 on,  a third candidate penetrates      -> it replaces the slot with the larger gap.
+// h_on < h_off and both are positive gaps, where the Hertz force is zero: a switch never
+// changes the forces, and a new switch needs the gap to travel h_off - h_on first.
+bool VehicleTrackSystem::Impl::classify_second(double t, std::span<double> y, const int* dir) {
+  bool any = false;
+  auto set_s = [&](int c, const ContactParams& v) {
+    for (int i = 0; i < 4; ++i) y[static_cast<std::size_t>(s0 + 4 * c + i)] = v(i);
+  };
+  for (int w = 0; w < kContacts; ++w) {
+    auto& sl = second[static_cast<std::size_t>(w)];
+    WheelGaps wg;
+    if (!wheel_gaps(t, y, w, wg)) continue;
+    // At an event the located state lies just past the crossing; a 1e-9 m slack makes the
+    // rule fire for the root that triggered it even if it is numerically at the threshold.
+    auto slack = [&](int r) { return dir && dir[r * kContacts + w] != 0 ? 1e-9 : 0.0; };
+    bool changed = false;
+    if (!sl.active) {
+      if (wg.has_candidate && wg.c < h_on + slack(1)) {
+        set_s(kContacts + w, wg.cand.s);
+        sl.active = true, changed = true;
+      }
+    } else if (wg.b > h_off - slack(1)) {
+      sl = SecondSlot{false, wg.sb}, changed = true;
+    } else if (wg.a > h_off - slack(2)) {
+      set_s(w, wg.sb);
+      sl = SecondSlot{false, wg.sb}, changed = true;
+    } else if (wg.sep < d_merge + slack(4)) {
+      if (wg.b < wg.a) set_s(w, wg.sb);
+      sl = SecondSlot{false, wg.sb}, changed = true;
+    } else if (wg.has_candidate && wg.c < slack(3)) {
+      const bool replace_first = wg.a > wg.b;
+      if ((replace_first ? wg.a : wg.b) < 0) ++dropped_loaded;
+      set_s(replace_first ? w : kContacts + w, wg.cand.s);
+      changed = true;
+    }
+    if (changed) {
+      // Re-solve the new point(s) at this state (warm start) so the state is consistent.
+      trackers[static_cast<std::size_t>(w)].reset();
+      any = true;
+    }
+  }
+  return any;
+}
+
+void VehicleTrackSystem::Impl::classify_initial(std::span<double> y) {
+  // Slot 2 of a given state: active if its stored point is a converged minimum away from
+  // slot 1 with gap <= h_off; otherwise frozen there. Then the event rules.
+  for (int w = 0; w < kContacts; ++w) {
+    auto& sl = second[static_cast<std::size_t>(w)];
+    const std::size_t b = static_cast<std::size_t>(s0 + 4 * (kContacts + w));
+    ContactParams sb(y[b], y[b + 1], y[b + 2], y[b + 3]);
+    sl = SecondSlot{false, sb};
+    WheelContactState st;
+    PoseVector pv;
+    RailPose rail;
+    if (!eval_contact(0.0, y, w, nullptr, nullptr, &st, &pv, &rail)) continue;
+    const double ex[1] = {y[static_cast<std::size_t>(s0 + 4 * w)]};
+    ContactPoint p;
+    if (track_point(geom.pair(w % 2 ? Side::right : Side::left), pv, rail, ex, sp_opt, sb, &p) &&
+        p.gap <= h_off) {
+      for (int i = 0; i < 4; ++i) y[b + static_cast<std::size_t>(i)] = sb(i);
+      sl.active = true;
+    }
+    trackers[static_cast<std::size_t>(w)].reset();
+  }
+  classify_second(0.0, y, nullptr);
 }
 
 VehicleTrackSystem::VehicleTrackSystem(const SystemConfig& config) {
@@ -510,6 +693,8 @@ VehicleTrackSystem::VehicleTrackSystem(const SystemConfig& config) {
 void VehicleTrackSystem::set_initial_state(std::span<const double> y0) {
   if (y0.size() != size()) throw std::invalid_argument("set_initial_state: wrong size");
   impl_->y_init.assign(y0.begin(), y0.end());
+  impl_->classify_initial(impl_->y_init);
+  impl_->second_init = impl_->second;
 }
 std::span<const double> VehicleTrackSystem::static_state() const { return impl_->y_static; }
 VehicleTrackSystem::~VehicleTrackSystem() = default;
@@ -545,8 +730,11 @@ bool VehicleTrackSystem::residual(double t, std::span<const double> y, std::span
     if (!s.wheelset_terms(t, y, w, s.fl[0], s.gl[0])) return false;
     const auto& vr = s.vrows[static_cast<std::size_t>(w - 1)];
     for (std::size_t i = 0; i < vr.size(); ++i) rv(vr[i]) -= s.fl[0](static_cast<Eigen::Index>(i));
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 8; ++i) {
       res[static_cast<std::size_t>(s.s0 + 8 * (w - 1) + i)] = s.gl[0][static_cast<std::size_t>(i)];
+      res[static_cast<std::size_t>(s.s0 + 4 * kContacts + 8 * (w - 1) + i)] =
+          s.gl[0][static_cast<std::size_t>(8 + i)];
+    }
   }
   return true;
 }
@@ -577,7 +765,7 @@ bool VehicleTrackSystem::jacobian(double t, std::span<const double> y, std::span
       for (std::size_t r = 0; r < nr; ++r)
         values[static_cast<std::size_t>(pos[p++])] -=
             (s.fl[1](static_cast<Eigen::Index>(r)) - s.fl[0](static_cast<Eigen::Index>(r))) / h;
-      for (std::size_t r = 0; r < 8; ++r)
+      for (std::size_t r = 0; r < 16; ++r)
         values[static_cast<std::size_t>(pos[p++])] += (s.gl[1][r] - s.gl[0][r]) / h;
     }
   }
@@ -591,29 +779,65 @@ void VehicleTrackSystem::variable_kinds(std::span<VariableKind> kinds) const {
 }
 
 void VehicleTrackSystem::initial_guess(std::span<double> y0, std::span<double> yp0) const {
+  // A solve starts from the initial state's active set of second points.
+  impl_->second = impl_->second_init;
+  for (auto& tr : impl_->trackers) tr.reset();
   std::copy(impl_->y_init.begin(), impl_->y_init.end(), y0.begin());
   std::fill(yp0.begin(), yp0.end(), 0.0);
 }
 
-std::size_t VehicleTrackSystem::num_roots() const { return kContacts; }
-// Root i: normal gap of contact i [m]; a rising crossing of 0 is a loss of contact, a falling
-// one its recovery. The contact point stays in the DAE (g = 0 holds with or without load).
+std::size_t VehicleTrackSystem::num_roots() const { return 5 * kContacts; }
+// Roots (docs/coupled-model.md, "Contact events"), r * 8 + w for wheel w = 0..7:
+//   r = 0: gap of slot 1 [m] (rising: loss of contact, falling: recovery; no switch);
+//   r = 1: slot 2 off: candidate gap - h_on (falling: activate); on: gap 2 - h_off (rising: off);
+//   r = 2: slot 2 on: gap 1 - h_off (rising: slot 1 lifted, slot 2 takes over); off: 1;
+//   r = 3: slot 2 on: gap of a third candidate (falling: it penetrates); off: 1;
+//   r = 4: slot 2 on: |s_w1 - s_w2| - d_merge (falling: the points merge); off: 1.
 bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<const double>,
                                std::span<double> g) {
-  for (int c = 0; c < kContacts; ++c) {
-    WheelContactState st;
-    if (!impl_->eval_contact(t, y, c, nullptr, nullptr, &st)) return false;
-    g[static_cast<std::size_t>(c)] = st.gap;
+  const Impl& s = *impl_;
+  for (int w = 0; w < kContacts; ++w) {
+    Impl::WheelGaps wg;
+    if (!s.wheel_gaps(t, y, w, wg)) return false;
+    const bool on = s.second[static_cast<std::size_t>(w)].active;
+    auto at = [&](int r) -> double& { return g[static_cast<std::size_t>(r * kContacts + w)]; };
+    at(0) = wg.a;
+    at(1) = on ? wg.b - s.h_off : wg.c - s.h_on;
+    at(2) = on ? wg.a - s.h_off : 1.0;
+    at(3) = on ? wg.c : 1.0;
+    at(4) = on ? wg.sep - s.d_merge : 1.0;
   }
   return true;
 }
-EventAction VehicleTrackSystem::handle_event(double, std::span<double>, std::span<double>,
-                                             std::span<const int>) {
-  return EventAction::Continue;
+
+EventAction VehicleTrackSystem::handle_event(double t, std::span<double> y, std::span<double>,
+                                             std::span<const int> direction) {
+  // Only switches matter; root 0 (loss / regain of slot 1) changes nothing in the DAE.
+  bool relevant = false;
+  for (std::size_t i = kContacts; i < direction.size(); ++i) relevant |= direction[i] != 0;
+  if (!relevant) return EventAction::Continue;
+  return impl_->classify_second(t, y, direction.data()) ? EventAction::Reinitialise
+                                                        : EventAction::Continue;
+}
+
+bool VehicleTrackSystem::second_point_active(int wheel) const {
+  return impl_->second.at(static_cast<std::size_t>(wheel)).active;
+}
+long VehicleTrackSystem::dropped_loaded_contacts() const { return impl_->dropped_loaded; }
+long VehicleTrackSystem::candidate_searches() const {
+  long n = 0;
+  for (const auto& tr : impl_->trackers) n += tr.searches();
+  return n;
 }
 
 bool VehicleTrackSystem::contact_state(double t, std::span<const double> y, int c,
                                        WheelContactState& out) const {
+  if (c < 0 || c >= kSlots) return false;
+  if (c >= kContacts && !impl_->second[static_cast<std::size_t>(c - kContacts)].active) {
+    out = WheelContactState{};
+    out.gap = 1.0;  // frozen slot: no contact
+    return true;
+  }
   return impl_->eval_contact(t, y, c, nullptr, nullptr, &out);
 }
 
@@ -622,8 +846,9 @@ double VehicleTrackSystem::energy(double t, std::span<const double> y) const {
   Eigen::Map<const Eigen::VectorXd> q(y.data(), s.nq), v(y.data() + s.nq, s.nq);
   double e = 0.5 * v.dot(s.mass * v) + 0.5 * q.dot(s.stiff * q) - s.fg.dot(q);
   // Contact potential: int N d(delta) = 2/5 C_H delta^(5/2).
-  for (int c = 0; c < kContacts; ++c) {
+  for (int c = 0; c < kSlots; ++c) {
     WheelContactState st;
+    if (c >= kContacts && !s.second[static_cast<std::size_t>(c - kContacts)].active) continue;
     if (s.eval_contact(t, y, c, nullptr, nullptr, &st) && st.gap < 0)
       e += 0.4 * st.c_hertz * std::pow(-st.gap, 2.5);
   }
@@ -641,6 +866,8 @@ std::string wheel_name(int c) {
 const char* kWheelChannels[] = {"normal_force",  "lateral_force", "vertical_force", "creep_force_x",
                                 "creep_force_y", "creepage_x",    "creepage_y",     "creepage_spin",
                                 "y_wheel",       "y_rail",        "q_over_p"};
+const char* kPointChannels[] = {"contact_angle", "normal_force_2", "contact_angle_2",
+                                "flange_normal_force"};
 const char* kWheelUnits[] = {"N", "N", "N", "N", "N", "-", "-", "1/m", "m", "m", "-"};
 }  // namespace
 
@@ -660,6 +887,8 @@ std::vector<std::string> VehicleTrackSystem::output_names() const {
       out.push_back(std::string(b) + a);
   out.push_back("w1l_rail_z"), out.push_back("w1l_rail_y");
   out.push_back("w1r_rail_z"), out.push_back("w1r_rail_y");
+  for (int c = 0; c < kContacts; ++c)
+    for (const char* ch : kPointChannels) out.push_back(wheel_name(c) + "_" + ch);
   return out;
 }
 
@@ -672,6 +901,8 @@ std::vector<std::string> VehicleTrackSystem::output_units() const {
   for (int b = 0; b < 3; ++b)
     for (const char* u : {"m/s^2", "m/s^2", "rad/s^2", "rad/s^2", "rad/s^2"}) out.push_back(u);
   for (int i = 0; i < 4; ++i) out.push_back("m");
+  for (int c = 0; c < kContacts; ++c)
+    for (const char* u : {"rad", "N", "rad", "N"}) out.push_back(u);
   return out;
 }
 
@@ -679,23 +910,30 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
                                  std::span<double> out) const {
   const Impl& s = *impl_;
   std::size_t o = 0;
+  std::array<WheelContactState, kContacts> second_state{};
   for (int c = 0; c < kContacts; ++c) {
-    WheelContactState st;
-    const bool ok = s.eval_contact(t, y, c, nullptr, nullptr, &st);
+    WheelContactState st, st2;
+    bool ok = s.eval_contact(t, y, c, nullptr, nullptr, &st);
+    const bool on = s.second[static_cast<std::size_t>(c)].active;
+    if (on) ok = ok && s.eval_contact(t, y, kContacts + c, nullptr, nullptr, &st2);
+    second_state[static_cast<std::size_t>(c)] = st2;
     const double nan = std::nan("");
     const double field = c % 2 ? 1.0 : -1.0;  // field side: +y right wheel, -y left
-    // Forces of the wheel ON THE RAIL in the track frame: minus the force on the wheel.
-    const double lat = -st.force_track[1], vert = -st.force_track[2];
-    const double vals[] = {st.normal_force,
+    // Totals of both points. Forces of the wheel ON THE RAIL in the track frame: minus the
+    // force on the wheel. Creepages and positions: of the point with the larger load.
+    const double lat = -st.force_track[1] - st2.force_track[1],
+                 vert = -st.force_track[2] - st2.force_track[2];
+    const WheelContactState& m = st2.normal_force > st.normal_force ? st2 : st;
+    const double vals[] = {st.normal_force + st2.normal_force,
                            lat,
                            vert,
-                           st.creep_fx,
-                           st.creep_fy,
-                           st.xi,
-                           st.eta,
-                           st.phi,
-                           st.y_wheel,
-                           st.y_rail,
+                           st.creep_fx + st2.creep_fx,
+                           st.creep_fy + st2.creep_fy,
+                           m.xi,
+                           m.eta,
+                           m.phi,
+                           m.y_wheel,
+                           m.y_rail,
                            vert > 0 ? field * lat / vert : 0.0};
     for (double x : vals) out[o++] = ok ? x : nan;
   }
@@ -717,6 +955,20 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
   RailOffsets ro;
   if (s.cfg.irregularity) ro = s.cfg.irregularity->at(x);
   out[o++] = ro.z[0], out[o++] = ro.y[0], out[o++] = ro.z[1], out[o++] = ro.y[1];
+  // Per point (docs/channels.md): slot-1 contact angle, slot-2 normal force and contact
+  // angle (0 when slot 2 is off), normal force of the points with contact angle > 1 rad.
+  for (int c = 0; c < kContacts; ++c) {
+    WheelContactState st;
+    const bool ok = s.eval_contact(t, y, c, nullptr, nullptr, &st);
+    const WheelContactState& st2 = second_state[static_cast<std::size_t>(c)];
+    const double nan = std::nan("");
+    out[o++] = ok ? st.contact_angle : nan;
+    out[o++] = st2.normal_force;
+    out[o++] = st2.contact_angle;
+    out[o++] = ok ? (st.contact_angle > kFlangeAngle ? st.normal_force : 0.0) +
+                        (st2.contact_angle > kFlangeAngle ? st2.normal_force : 0.0)
+                  : nan;
+  }
 }
 
 std::string VehicleTrackSystem::variable_name(std::size_t i) const {
@@ -731,7 +983,7 @@ std::string VehicleTrackSystem::variable_name(std::size_t i) const {
   if (ii < s.s0) return qname(ii - s.nq) + "'";
   const int c = (ii - s.s0) / 4, p = (ii - s.s0) % 4;
   static const char* pn[] = {"s_w", "theta", "x_r", "s_r"};
-  return wheel_name(c) + "." + pn[p];
+  return wheel_name(c % kContacts) + (c < kContacts ? "." : ".2.") + pn[p];
 }
 
 }  // namespace railflex::model

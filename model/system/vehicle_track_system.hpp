@@ -52,7 +52,8 @@ class VehicleTrackSystem final : public DaeSystem {
   void variable_kinds(std::span<VariableKind> kinds) const override;
   void initial_guess(std::span<double> y0, std::span<double> yp0) const override;
 
-  // Roots: normal gap of each wheel's contact (loss / regain of contact).
+  // Roots: normal gap of each wheel's first point (loss / regain of contact), then the
+  // second-point switches (docs/coupled-model.md, "Contact events"): 5 per wheel.
   std::size_t num_roots() const override;
   bool roots(double t, std::span<const double> y, std::span<const double> yp,
              std::span<double> g) override;
@@ -78,11 +79,18 @@ class VehicleTrackSystem final : public DaeSystem {
   int num_vehicle_dofs() const;  // first num_vehicle_dofs() entries of q
   int num_modes_per_wheelset() const;
   int num_contacts() const;                       // 8 (one per wheel, w1l, w1r, ..., w4r)
+  // Second contact point of wheel w (0..7), slot w + 8 of contact_state(): active now?
+  bool second_point_active(int wheel) const;
+  // Loaded points given up for a penetrating third point (0 unless the 2 slots overflowed).
+  long dropped_loaded_contacts() const;
+  long candidate_searches() const;  // global searches done for second-point candidates
   int modal_index(int wheelset, int mode) const;  // index in q of mode j (0-based) of ws k (1..4)
   const Vehicle& vehicle() const;
   const SystemConfig& config() const;
 
-  // Contact state of contact c (0..7) at (t, y); false if the geometry failed.
+  // Contact state of contact slot c at (t, y): c = 0..7 the first point of wheel c,
+  // c = 8..15 the second point of wheel c - 8 (zero force, gap 1 m when inactive);
+  // false if the geometry failed.
   bool contact_state(double t, std::span<const double> y, int c, WheelContactState& out) const;
   // Mechanical energy at y: 1/2 v^T M v + 1/2 q^T K q - f_g^T q (+ contact potential
   // int N d(delta) = 2/5 C_H delta^(5/2) with C_H frozen at y) [J].
