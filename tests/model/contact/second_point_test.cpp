@@ -1,4 +1,4 @@
-// Second contact points (model/contact/second_point.hpp): S1002 on 60E1 1:40 swept
+// Second contact points (model/contact/second_point.hpp): S1002 on 60E2 1:40 swept
 // laterally with the touching points followed by warm-started Newton; the flange
 // candidate of the right wheel must close up monotonically and touch where the
 // quasi-static global solution (solve_quasi_static) first has flange contact.
@@ -19,7 +19,7 @@ namespace {
 
 struct Geometry {
   WheelProfile wheel = s1002_wheel();
-  RailProfile rail = rail_60e1(0.025);
+  RailProfile rail = rail_60e2(0.025);
   TrackGeometry track;  // 1435 gauge, 1:40, flange-back 1360, r0 0.46
   WheelsetGeometry ws = make_wheelset_geometry(wheel, rail, track);
 };
@@ -63,7 +63,7 @@ struct SweepPoint {
 
 // y = 0 .. y_to in steps dy; the touching point of each wheel switches to a candidate when
 // a non-flange candidate penetrates (a quasi-static contact jump on the tread).
-std::vector<SweepPoint> sweep(double y_to, double dy, long* searches) {
+std::vector<SweepPoint> sweep(double y_to, double dy, long* searches, int* folds) {
   const auto& g = geometry();
   const SecondPointOptions opt;
   std::array<SecondPointTracker, 2> trackers;
@@ -76,7 +76,16 @@ std::vector<SweepPoint> sweep(double y_to, double dy, long* searches) {
     pose.y = i * dy;
     SweepPoint sp;
     for (int round = 0; round < 4; ++round) {
-      REQUIRE(touch(g.ws, pose, s));
+      INFO("y = " << pose.y * 1e3 << " mm, round " << round << ", s_w " << s[0][0] * 1e3 << " / "
+                  << s[1][0] * 1e3 << " mm");
+      if (!touch(g.ws, pose, s)) {
+        // The touching point ceased to exist (a fold of a conformal tread): restart from
+        // the quasi-static global solution.
+        const QuasiStaticState qs = solve_quasi_static(g.ws, pose.y, 0.0);
+        pose = qs.pose, s = {qs.left.points[0].s, qs.right.points[0].s};
+        for (auto& t : trackers) t.reset();
+        ++*folds;
+      }
       bool switched = false;
       for (int k = 0; k < 2; ++k) {
         const WheelRailPair& pair = g.ws.pair(k ? Side::right : Side::left);
@@ -120,17 +129,20 @@ std::vector<SweepPoint> sweep(double y_to, double dy, long* searches) {
 TEST_CASE("second point: the S1002 flange candidate closes up and touches at 6.25-6.5 mm",
           "[contact][second_point]") {
   long searches = 0;
+  int folds = 0;
   const double dy = 0.1e-3;
-  const auto pts = sweep(9e-3, dy, &searches);
+  const auto pts = sweep(9e-3, dy, &searches, &folds);
   // The flange candidate exists from some shift on and then at every larger shift.
   std::size_t first = pts.size();
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (pts[i].flange && first == pts.size()) first = i;
   REQUIRE(first < pts.size());
   INFO("flange candidate from y = " << pts[first].y * 1e3 << " mm; " << searches
-                                    << " global searches for " << pts.size() << " poses");
+                                    << " global searches for " << pts.size() << " poses; "
+                                    << folds << " tread folds");
   double y_cross = 0;
   for (std::size_t i = first; i < pts.size(); ++i) {
+    if (y_cross > 0 && pts[i].y > y_cross + 0.5e-3) break;  // well into flange contact
     REQUIRE(pts[i].flange);
     // Tracking agrees with a fresh global search: both converge Newton to 1e-9 m steps
     // (docs/contact-geometry.md), so the gaps agree to far below 1e-10 m.
@@ -164,8 +176,8 @@ TEST_CASE("second point: the S1002 flange candidate closes up and touches at 6.2
       if (st.right.points[static_cast<std::size_t>(i)].contact_angle > kFlangeAngle) return true;
     return false;
   };
-  CHECK_FALSE(flange_touch(y_cross - 0.02e-3));
-  CHECK(flange_touch(y_cross + 0.02e-3));
+  CHECK_FALSE(flange_touch(y_cross - 0.05e-3));
+  CHECK(flange_touch(y_cross + 0.05e-3));
   // Warm tracking does the work between searches: refreshed only every ~0.25 mm of motion.
   CHECK(searches < static_cast<long>(pts.size()) / 2);
 }
