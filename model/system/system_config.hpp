@@ -81,7 +81,8 @@ struct SystemConfig {
   std::shared_ptr<const Irregularity> irregularity;
 
   // Uniform lateral acceleration load [m/s^2]: every body gets the constant force m a_y on
-  // its lateral DOF (+y right), e.g. a quasi-static cant-deficiency or wind load; 0 = none.
+  // its lateral DOF (+y right) from t = 0 on, e.g. a cant-deficiency or wind load; it is not
+  // part of the static equilibrium (under gravity only); 0 = none.
   double lateral_acceleration = 0.0;
 
   double speed = 0.0;  // V > 0 [m/s]

@@ -90,7 +90,7 @@ struct VehicleTrackSystem::Impl {
   std::vector<double> mode_mass, mode_omega, mode_zeta;
   double estar = 0, gmod = 0;
   SpMat mass, damp, stiff;
-  Eigen::VectorXd fg;
+  Eigen::VectorXd fg, fe;  // gravity, external load
   SparsityPattern pattern;
   std::vector<double> lin_y, lin_yp;                  // constant dF/dy, dF/dy' on the pattern
   std::array<double, kWheelsets> x_offset{};          // wheelset x in the vehicle frame
@@ -119,6 +119,11 @@ struct VehicleTrackSystem::Impl {
   SecondPointOptions sp_opt;
   double h_on = 1e-4, h_off = 2e-4;  // activation / deactivation gaps of slot 2 [m]
   double d_merge = 0.5e-3;           // slots closer than this on the wheel merge [m]
+  // Folds: a slot whose k_w + k_r falls below k_fold is about to vanish (its minimum merges
+  // with a maximum); candidates need k_w + k_r > k_cand (hysteresis); below k_watch the
+  // candidates are searched at every evaluation [1/m].
+  double k_fold = 0.05, k_cand = 0.1, k_watch = 2.0;
+  long fold_jumps = 0;  // slot-1 points moved to another point at a fold
   long dropped_loaded = 0;           // loaded points given up for a closer third point
 
   explicit Impl(const SystemConfig& config)
@@ -158,6 +163,7 @@ struct VehicleTrackSystem::Impl {
   // Gaps of wheel w's slots and of its best candidate (tracked); false if a slot fails.
   struct WheelGaps {
     double a = 0, b = 1, c = 1, sep = 1;  // gap 1, gap 2 (1 m if inactive), candidate, |ds_w|
+    double ka = 1, kb = 1;                // k_w + k_r of slots 1 and 2 [1/m]
     ContactParams sa, sb;
     bool has_candidate = false;
     ContactPoint cand;
@@ -280,6 +286,7 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     out->xi = cr.xi, out->eta = cr.eta, out->phi = cr.phi;
     out->y_wheel = cp.y_wheel, out->y_rail = cp.y_rail;
     out->contact_angle = cp.contact_angle;
+    out->relative_curvature = cp.wheel_curvature_transverse + cp.rail_curvature_transverse;
   }
   if (f) {
     // Generalised forces by virtual work: rigid DOFs Q = [F; (p - c_rigid) x F + M]
@@ -321,6 +328,7 @@ void VehicleTrackSystem::Impl::build() {
   s0 = 2 * nq;
   n = s0 + 4 * kSlots;
   h_on = cfg.contact.second_point_gap, h_off = 2 * h_on;
+  sp_opt.min_curvature = k_cand;
   for (int j = 0; j < nm; ++j) {
     const auto& mode =
         cfg.wheelset.modal->modes[static_cast<std::size_t>(mode_ids[static_cast<std::size_t>(j)])];
@@ -375,9 +383,11 @@ void VehicleTrackSystem::Impl::build() {
   mass.makeCompressed(), damp.makeCompressed(), stiff.makeCompressed();
   fg = Eigen::VectorXd::Zero(nq);
   fg.head(nv) = vehicle.gravity();
-  // Constant lateral body forces m_b a_y (SystemConfig::lateral_acceleration).
+  // External load f_e: constant lateral body forces m_b a_y (SystemConfig::
+  // lateral_acceleration), acting from t = 0 (not in the static equilibrium under gravity).
+  fe = Eigen::VectorXd::Zero(nq);
   for (int b = 0; b < 3 + kWheelsets; ++b)
-    fg(vehicle.body(b).index[BodyDofs::kY]) += vehicle.body_mass(b) * cfg.lateral_acceleration;
+    fe(vehicle.body(b).index[BodyDofs::kY]) = vehicle.body_mass(b) * cfg.lateral_acceleration;
   // Local contact blocks.
   for (int k = 1; k <= kWheelsets; ++k) {
     auto& cl = cols[static_cast<std::size_t>(k - 1)];
@@ -592,17 +602,20 @@ bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, i
     const std::size_t b = static_cast<std::size_t>(s0 + 4 * c);
     return ContactParams(y[b], y[b + 1], y[b + 2], y[b + 3]);
   };
-  out.a = st.gap, out.sa = params(w), out.sb = params(kContacts + w);
+  out.a = st.gap, out.ka = st.relative_curvature, out.sa = params(w),
+  out.sb = params(kContacts + w);
   double ex[2] = {out.sa[0], out.sb[0]};
   int nex = 1;
   out.b = 1.0, out.sep = 1.0;
   if (second[iw].active) {
     WheelContactState sb;
     if (!eval_contact(t, y, kContacts + w, nullptr, nullptr, &sb)) return false;
-    out.b = sb.gap, out.sep = std::abs(out.sa[0] - out.sb[0]);
+    out.b = sb.gap, out.kb = sb.relative_curvature, out.sep = std::abs(out.sa[0] - out.sb[0]);
     nex = 2;
   }
   const WheelRailPair& pair = geom.pair(w % 2 ? Side::right : Side::left);
+  // Near a fold a new minimum is born next to the dying one: search at every call there.
+  if (std::min(out.ka, out.kb) < k_watch) trackers[iw].reset();
   out.c = trackers[iw].update(pair, pv, rail, std::span<const double>(ex, static_cast<std::size_t>(nex)),
                               sp_opt, &out.cand);
   out.has_candidate = trackers[iw].count() > 0;
@@ -615,7 +628,10 @@ bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, i
 //   slot 2 on,  its gap > h_off                   -> slot 2 off (frozen);
 //   slot 2 on,  slot 1 gap > h_off                -> slot 1 takes slot 2's point, slot 2 off;
 //   slot 2 on,  the two points within d_merge     -> merged into slot 1 (the smaller gap);
-//   slot 2 on,  a third candidate penetrates      -> it replaces the slot with the larger gap.
+//   slot 2 on,  a third candidate penetrates      -> it replaces the slot with the larger gap;
+//   slot 1 folds (k_w + k_r < k_fold)             -> slot 1 takes slot 2's point (slot 2 off),
+//                                                    or else jumps to the best candidate;
+//   slot 2 folds                                  -> slot 2 off.
 // h_on < h_off and both are positive gaps, where the Hertz force is zero: a switch never
 // changes the forces, and a new switch needs the gap to travel h_off - h_on first.
 bool VehicleTrackSystem::Impl::classify_second(double t, std::span<double> y, const int* dir) {
@@ -631,7 +647,17 @@ bool VehicleTrackSystem::Impl::classify_second(double t, std::span<double> y, co
     // rule fire for the root that triggered it even if it is numerically at the threshold.
     auto slack = [&](int r) { return dir && dir[r * kContacts + w] != 0 ? 1e-9 : 0.0; };
     bool changed = false;
-    if (!sl.active) {
+    if (wg.ka < k_fold + slack(5)) {
+      if (sl.active) {
+        set_s(w, wg.sb);
+        sl = SecondSlot{false, wg.sb}, changed = true;
+      } else if (wg.has_candidate) {
+        set_s(w, wg.cand.s), changed = true;
+      }
+      if (changed) ++fold_jumps;
+    } else if (sl.active && wg.kb < k_fold) {
+      sl = SecondSlot{false, wg.sb}, changed = true;
+    } else if (!sl.active) {
       if (wg.has_candidate && wg.c < h_on + slack(1)) {
         set_s(kContacts + w, wg.cand.s);
         sl.active = true, changed = true;
@@ -725,6 +751,7 @@ bool VehicleTrackSystem::residual(double t, std::span<const double> y, std::span
   rv.noalias() += s.damp * v;
   rv.noalias() += s.stiff * q;
   rv -= s.fg;
+  rv -= s.fe;
   // Contact: f_nl on the wheelset DOFs and modes; g(t, q, s) = 0 for the contact points.
   for (int w = 1; w <= kWheelsets; ++w) {
     if (!s.wheelset_terms(t, y, w, s.fl[0], s.gl[0])) return false;
@@ -786,19 +813,24 @@ void VehicleTrackSystem::initial_guess(std::span<double> y0, std::span<double> y
   std::fill(yp0.begin(), yp0.end(), 0.0);
 }
 
-std::size_t VehicleTrackSystem::num_roots() const { return 5 * kContacts; }
+std::size_t VehicleTrackSystem::num_roots() const { return 7 * kContacts; }
 // Roots (docs/coupled-model.md, "Contact events"), r * 8 + w for wheel w = 0..7:
 //   r = 0: gap of slot 1 [m] (rising: loss of contact, falling: recovery; no switch);
 //   r = 1: slot 2 off: candidate gap - h_on (falling: activate); on: gap 2 - h_off (rising: off);
 //   r = 2: slot 2 on: gap 1 - h_off (rising: slot 1 lifted, slot 2 takes over); off: 1;
 //   r = 3: slot 2 on: gap of a third candidate (falling: it penetrates); off: 1;
-//   r = 4: slot 2 on: |s_w1 - s_w2| - d_merge (falling: the points merge); off: 1.
+//   r = 4: slot 2 on: |s_w1 - s_w2| - d_merge (falling: the points merge); off: 1;
+//   r = 5: k_w + k_r - k_fold of slot 1 [1/m] (falling: the point folds away);
+//   r = 6: the same for slot 2 (on), 1 (off).
 bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<const double>,
                                std::span<double> g) {
   const Impl& s = *impl_;
   for (int w = 0; w < kContacts; ++w) {
     Impl::WheelGaps wg;
     if (!s.wheel_gaps(t, y, w, wg)) return false;
+    auto at5 = [&](int r) -> double& { return g[static_cast<std::size_t>(r * kContacts + w)]; };
+    at5(5) = wg.ka - s.k_fold;
+    at5(6) = s.second[static_cast<std::size_t>(w)].active ? wg.kb - s.k_fold : 1.0;
     const bool on = s.second[static_cast<std::size_t>(w)].active;
     auto at = [&](int r) -> double& { return g[static_cast<std::size_t>(r * kContacts + w)]; };
     at(0) = wg.a;
@@ -815,6 +847,18 @@ EventAction VehicleTrackSystem::handle_event(double t, std::span<double> y, std:
   // Only switches matter; root 0 (loss / regain of slot 1) changes nothing in the DAE.
   bool relevant = false;
   for (std::size_t i = kContacts; i < direction.size(); ++i) relevant |= direction[i] != 0;
+  if (std::getenv("RAILFLEX_DEBUG_EVENTS")) {  // DEBUG
+    std::fprintf(stderr, "event t %.6f:", t);
+    for (std::size_t i = 0; i < direction.size(); ++i)
+      if (direction[i]) std::fprintf(stderr, " r%zu.w%zu%+d", i / 8, i % 8, direction[i]);
+    for (int w = 0; w < kContacts; ++w) {
+      Impl::WheelGaps wg;
+      if (impl_->wheel_gaps(t, y, w, wg) && (direction[w + 8] || direction[w + 16] || direction[w+24] || direction[w+32] || direction[w+40] || direction[w+48]))
+        std::fprintf(stderr, " [w%d on %d a %.2e b %.2e c %.2e sep %.2e ka %.2f kb %.2f sa %.1f sb %.1f sc %.1f]", w,
+                     (int)impl_->second[w].active, wg.a, wg.b, wg.c, wg.sep, wg.ka, wg.kb, wg.sa[0]*1e3, wg.sb[0]*1e3, wg.cand.s[0]*1e3);
+    }
+    std::fprintf(stderr, "\n");
+  }
   if (!relevant) return EventAction::Continue;
   return impl_->classify_second(t, y, direction.data()) ? EventAction::Reinitialise
                                                         : EventAction::Continue;
@@ -824,6 +868,7 @@ bool VehicleTrackSystem::second_point_active(int wheel) const {
   return impl_->second.at(static_cast<std::size_t>(wheel)).active;
 }
 long VehicleTrackSystem::dropped_loaded_contacts() const { return impl_->dropped_loaded; }
+long VehicleTrackSystem::fold_jumps() const { return impl_->fold_jumps; }
 long VehicleTrackSystem::candidate_searches() const {
   long n = 0;
   for (const auto& tr : impl_->trackers) n += tr.searches();

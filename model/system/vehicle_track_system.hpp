@@ -33,6 +33,8 @@ struct WheelContactState {
   double y_wheel = 0, y_rail = 0;                   // s_w, s_r [m]
   double contact_angle = 0;                         // [rad]
   double c_hertz = 0;                               // normal stiffness C_H [N/m^1.5]
+  // k_w + k_r, transverse [1/m]: > 0 at a regular point, -> 0 where the point folds away.
+  double relative_curvature = 0;
 };
 
 class VehicleTrackSystem final : public DaeSystem {
@@ -84,6 +86,7 @@ class VehicleTrackSystem final : public DaeSystem {
   // Loaded points given up for a penetrating third point (0 unless the 2 slots overflowed).
   long dropped_loaded_contacts() const;
   long candidate_searches() const;  // global searches done for second-point candidates
+  long fold_jumps() const;          // first points moved at a fold (their minimum vanished)
   int modal_index(int wheelset, int mode) const;  // index in q of mode j (0-based) of ws k (1..4)
   const Vehicle& vehicle() const;
   const SystemConfig& config() const;

@@ -5,9 +5,11 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "model/dae/fd_jacobian.hpp"
+#include "model/excitation/harmonic.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "model/vehicle/vehicle.hpp"
 #include "solvers/ida_integrator.hpp"
@@ -21,13 +23,25 @@ namespace {
 constexpr double kLateralAcc = 1.5;  // [m/s^2], +y: toward the right rails
 constexpr double kFlange = 1.0;      // contact angle of a flange point [rad]
 
+// S1002 on 60E2 (1:40): the flange is a separate second point before it touches
+// (tests/model/contact/second_point_test.cpp).
+model::SystemConfig flange_config() {
+  auto cfg = test::rigid_track_config(30.0);
+  cfg.rail_profile = model::rail_60e2(cfg.geometry.inclination);
+  return cfg;
+}
+
 double total_mass(const model::VehicleParams& p) {
   return p.carbody.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass;
 }
 }  // namespace
 
 TEST_CASE("flange contact: static lateral equilibrium under a lateral load", "[system][flange]") {
-  auto cfg = test::rigid_track_config(30.0);
+  auto cfg = flange_config();
+  // Normal contact only: no creep force can hold the load (with creep a yawed, crabbing
+  // vehicle balances it on the treads), so the normal forces alone must, and the flanges
+  // take what the tread's gravitational stiffness cannot.
+  cfg.contact.tangential = false;
   cfg.lateral_acceleration = kLateralAcc;
   model::VehicleTrackSystem sys(cfg);
   std::vector<double> y(sys.size()), yp(sys.size());
@@ -65,7 +79,8 @@ TEST_CASE("flange contact: static lateral equilibrium under a lateral load", "[s
 
 TEST_CASE("flange contact: Jacobian with active second points agrees with finite differences",
           "[system][flange]") {
-  auto cfg = test::rigid_track_config(30.0);
+  auto cfg = flange_config();
+  cfg.contact.tangential = false;
   cfg.lateral_acceleration = kLateralAcc;
   model::VehicleTrackSystem sys(cfg);
   std::vector<double> y(sys.size()), yp(sys.size());
@@ -78,31 +93,31 @@ TEST_CASE("flange contact: Jacobian with active second points agrees with finite
   CHECK(chk.outside_count == 0);
 }
 
-TEST_CASE("flange contact: a lateral load drives the wheelsets into flange contact (events)",
+TEST_CASE("flange contact: a large alignment irregularity drives a wheel into flange contact",
           "[system][flange][events]") {
-  auto cfg = test::rigid_track_config(30.0);
-  // Start centred (the static state without load), then the load acts from t = 0.
-  std::vector<double> y0;
-  {
-    model::VehicleTrackSystem free(cfg);
-    y0.assign(free.static_state().begin(), free.static_state().end());
-  }
-  cfg.lateral_acceleration = kLateralAcc;
+  auto cfg = flange_config();
+  // Alignment 8 mm at 8 m (faded in over 2 m) at 30 m/s: the rails swing 8 mm in 0.13 s, a
+  // lateral rail acceleration of A (2 pi V / lambda)^2 = 4.4 m/s^2 that creep steering alone
+  // cannot follow, so the flange must push the wheelset.
+  model::HarmonicParams hp;
+  hp.component = model::Component::kAlignment;
+  hp.wavelength = 8.0, hp.amplitude = 8e-3, hp.x_start = 0.0, hp.fade_in = 2.0;
+  cfg.irregularity = std::make_shared<model::HarmonicIrregularity>(hp);
+  cfg.start_position = -0.2 - model::Vehicle(cfg.vehicle).wheel_contact_point(1, 0).x();
   model::VehicleTrackSystem sys(cfg);
-  sys.set_initial_state(y0);
   solvers::IntegratorOptions opt;
   opt.rtol = 1e-6, opt.atol = 1e-10;
   solvers::IdaIntegrator ida(opt);
   solvers::SolveRequest req;
-  req.t_end = 0.4;
-  double n_flange_max = 0;
-  req.output_times = {};
-  for (int i = 1; i <= 400; ++i) req.output_times.push_back(i * 1e-3);
+  req.t_end = 0.3;
+  double n_flange_max = 0, angle_at_max = 0;
+  for (int i = 1; i <= 300; ++i) req.output_times.push_back(i * 1e-3);
   req.observer = [&](double t, std::span<const double> y, std::span<const double>) {
-    for (int w = 1; w < 8; w += 2) {
+    for (int c = 0; c < 16; ++c) {
       model::WheelContactState st;
-      if (sys.contact_state(t, y, w + 8, st) && st.contact_angle > kFlange)
-        n_flange_max = std::max(n_flange_max, st.normal_force);
+      if (sys.contact_state(t, y, c, st) && st.contact_angle > kFlange &&
+          st.normal_force > n_flange_max)
+        n_flange_max = st.normal_force, angle_at_max = st.contact_angle;
     }
     return true;
   };
@@ -114,20 +129,16 @@ TEST_CASE("flange contact: a lateral load drives the wheelsets into flange conta
   }
   INFO(res.stats.to_string() << "; events " << res.events.size() << ", switches " << switches
                              << ", activations " << activations << ", candidate searches "
-                             << sys.candidate_searches() << ", max flange force "
-                             << n_flange_max);
+                             << sys.candidate_searches() << ", fold jumps " << sys.fold_jumps()
+                             << ", max flange force " << n_flange_max << " N at "
+                             << angle_at_max * 180 / M_PI << " deg");
   CHECK_THAT(res.t, WithinAbs(req.t_end, 1e-12));
   CHECK(activations >= 1);
   CHECK(n_flange_max > 1e3);  // the flange carries load [N]
+  // S1002 flange flank 70 deg (EN 13715) on the 60E2 gauge corner.
+  CHECK(angle_at_max > 65.0 * M_PI / 180);
+  CHECK(angle_at_max < 71.0 * M_PI / 180);
   // No chatter: a switch needs the gap to travel h_off - h_on = 0.1 mm; a few per wheel.
   CHECK(switches <= 40);
   CHECK(sys.dropped_loaded_contacts() == 0);
-  // At the end the right wheels are in flange contact.
-  int flanging = 0;
-  for (int w = 1; w < 8; w += 2) {
-    model::WheelContactState st;
-    REQUIRE(sys.contact_state(res.t, res.y, w + 8, st));
-    flanging += sys.second_point_active(w) && st.normal_force > 0 && st.contact_angle > kFlange;
-  }
-  CHECK(flanging >= 2);
 }

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "model/dae/fd_jacobian.hpp"
@@ -23,10 +24,13 @@ TEST_CASE("static load per wheel equals the mass share times g", "[system]") {
   INFO("static Newton iterations " << sys.static_iterations() << ", residual "
                                    << sys.static_residual());
   for (int c = 0; c < sys.num_contacts(); ++c) {
-    model::WheelContactState st;
+    model::WheelContactState st, st2;
     REQUIRE(sys.contact_state(0.0, y, c, st));
-    // Vertical force on the rail in the track frame: issue 7 asks for 0.5 %.
-    CHECK_THAT(-st.force_track[2], WithinRel(share, 0.005));
+    REQUIRE(sys.contact_state(0.0, y, c + 8, st2));  // second point (zero when inactive)
+    // Vertical force on the rail in the track frame, both points of the wheel (S1002 on
+    // 60E1 1:40 touches at two tread points when centred, docs/contact-geometry.md):
+    // issue 7 asks for 0.5 %.
+    CHECK_THAT(-st.force_track[2] - st2.force_track[2], WithinRel(share, 0.005));
     CHECK(st.gap < 0);
   }
 }
@@ -76,12 +80,14 @@ TEST_CASE("Jacobian agrees with finite differences at a perturbed state", "[syst
   for (int c = 0; c < sys.num_contacts(); ++c) {
     model::WheelContactState st;
     REQUIRE(sys.contact_state(0.0, y, c, st));
-    REQUIRE(st.gap < -4e-5);  // penetration scale assumed by the tolerance below
+    REQUIRE(st.gap < -3e-5);  // penetration scale assumed by the tolerance below
+    REQUIRE(sys.contact_state(0.0, y, c + 8, st));
+    REQUIRE((st.gap > 0 || st.gap < -3e-5));  // second point: off, or loaded likewise
   }
   const auto chk = model::check_jacobian(sys, 0.0, y, yp, 1e3, 2e-3, 1e-6);
   INFO(chk.summary());
   // The checker's central step h = 6e-6 m meets N ~ delta^(3/2): its truncation error is
-  // (h/delta)^2/24 <= 1e-3 for delta >= 4e-5 m; along the contact parameters the same step
+  // (h/delta)^2/24 <= 1.7e-3 for delta >= 3e-5 m; along the contact parameters the same step
   // meets the gap's second-order dependence at fixed q (measured worst 2.2e-3, on dF_z/ds_r);
   // the model's forward step (1e-8) adds ~1e-4. Hence 5e-3.
   CHECK(chk.max_rel_error < 5e-3);
