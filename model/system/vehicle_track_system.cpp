@@ -24,9 +24,13 @@ using Vec3 = Eigen::Vector3d;
 using SpMat = Eigen::SparseMatrix<double>;
 constexpr int kWheelsets = 4;
 constexpr int kContacts = 8;  // wheels
-// Contact slots: slot c < 8 is the first point of wheel c, slot c + 8 its second point
-// (docs/coupled-model.md, "Contact events"); s of slot c at s0 + 4 c.
-constexpr int kSlots = 2 * kContacts;
+// Contact points per wheel (docs/coupled-model.md, "Contact events"): contact slot
+// c = w + 8 k is point k (0..kPoints-1) of wheel w; its s at s0 + 4 c. Point 0 is always
+// active; points 1.. are active or frozen. Three: S1002 on 60E2 touches at tread, flange
+// root and flange at once.
+constexpr int kPoints = 3;
+constexpr int kSlots = kPoints * kContacts;
+constexpr int kRootsPerWheel = 2 * kPoints + 3;
 constexpr double kFlangeAngle = 1.0;  // contact angle of a "flange" point [rad] (docs/channels.md)
 
 Vec3 to_vec(const wheelset::Vec3& a) { return {a[0], a[1], a[2]}; }
@@ -106,25 +110,26 @@ struct VehicleTrackSystem::Impl {
   // Scratch (allocated once).
   mutable Eigen::VectorXd tmp, ywork;
   mutable std::array<Eigen::VectorXd, 2> fl;  // local forces (base, perturbed)
-  mutable std::array<std::array<double, 16>, 2> gl;
-  // Second contact points (docs/coupled-model.md, "Contact events"): per wheel, whether
-  // slot c + 8 is active (its rows are g = 0) or frozen (its rows are s - frozen = 0), the
-  // candidate tracker, and the initial active set (restored by initial_guess()).
-  struct SecondSlot {
+  mutable std::array<std::array<double, 8 * kPoints>, 2> gl;
+  // Extra contact points (docs/coupled-model.md, "Contact events"): per wheel and point
+  // k >= 1, whether it is active (rows g = 0) or frozen (rows s - frozen = 0); the candidate
+  // tracker of each wheel; the initial active set (restored by initial_guess()).
+  struct SlotState {
     bool active = false;
     ContactParams frozen = ContactParams::Zero();
   };
-  mutable std::array<SecondSlot, kContacts> second{}, second_init{};
+  using WheelSlots = std::array<SlotState, kPoints>;
+  mutable std::array<WheelSlots, kContacts> slots{}, slots_init{};
   mutable std::array<SecondPointTracker, kContacts> trackers{};
   SecondPointOptions sp_opt;
-  double h_on = 1e-4, h_off = 2e-4;  // activation / deactivation gaps of slot 2 [m]
-  double d_merge = 0.5e-3;           // slots closer than this on the wheel merge [m]
-  // Folds: a slot whose k_w + k_r falls below k_fold is about to vanish (its minimum merges
+  double h_on = 1e-4, h_off = 2e-4;  // activation / deactivation gaps of points >= 1 [m]
+  double d_merge = 0.5e-3;           // points closer than this on the wheel merge [m]
+  // Folds: a point whose k_w + k_r falls below k_fold is about to vanish (its minimum merges
   // with a maximum); candidates need k_w + k_r > k_cand (hysteresis); below k_watch the
   // candidates are searched at every evaluation [1/m].
-  double k_fold = 0.05, k_cand = 0.1, k_watch = 2.0;
-  long fold_jumps = 0;  // slot-1 points moved to another point at a fold
-  long dropped_loaded = 0;           // loaded points given up for a closer third point
+  double k_fold = 0.05, k_cand = 0.1, k_watch = 0.3;
+  long fold_jumps = 0;      // first points moved to another point at a fold
+  long dropped_loaded = 0;  // loaded points given up for a closer extra point (overflow)
 
   explicit Impl(const SystemConfig& config)
       : cfg(config),
@@ -139,39 +144,39 @@ struct VehicleTrackSystem::Impl {
   bool eval_contact(double t, std::span<const double> y, int c, double* f, double* g,
                     WheelContactState* out, PoseVector* pose_out = nullptr,
                     RailPose* rail_out = nullptr) const;
-  // Forces of both slots of both wheels of ws; g: rows of slot 1 (8), then slot 2 (8).
+  // Forces of all points of both wheels of ws; g: 8 rows (l, r) per point k.
   bool wheelset_terms(double t, std::span<const double> y, int ws, Eigen::VectorXd& f,
-                      std::array<double, 16>& g) const {
+                      std::array<double, 8 * kPoints>& g) const {
     f.setZero();
-    for (int side = 0; side < 2; ++side)
-      if (!eval_contact(t, y, 2 * (ws - 1) + side, f.data(), g.data() + 4 * side, nullptr))
-        return false;
-    for (int side = 0; side < 2; ++side) {
-      const int w = 2 * (ws - 1) + side, c = kContacts + w;
-      double* gs = g.data() + 8 + 4 * side;
-      if (second[static_cast<std::size_t>(w)].active) {
-        if (!eval_contact(t, y, c, f.data(), gs, nullptr)) return false;
-      } else {
-        // Frozen slot: s - s_frozen = 0 (keeps the unknowns and the pattern fixed).
-        for (int i = 0; i < 4; ++i)
-          gs[i] = y[static_cast<std::size_t>(s0 + 4 * c + i)] -
-                  second[static_cast<std::size_t>(w)].frozen(i);
+    for (int k = 0; k < kPoints; ++k)
+      for (int side = 0; side < 2; ++side) {
+        const int w = 2 * (ws - 1) + side, c = w + kContacts * k;
+        double* gs = g.data() + 8 * k + 4 * side;
+        const SlotState& sl = slots[static_cast<std::size_t>(w)][static_cast<std::size_t>(k)];
+        if (k == 0 || sl.active) {
+          if (!eval_contact(t, y, c, f.data(), gs, nullptr)) return false;
+        } else {
+          // Frozen point: s - s_frozen = 0 (keeps the unknowns and the pattern fixed).
+          for (int i = 0; i < 4; ++i) gs[i] = y[static_cast<std::size_t>(s0 + 4 * c + i)] - sl.frozen(i);
+        }
       }
-    }
     return true;
   }
-  // Gaps of wheel w's slots and of its best candidate (tracked); false if a slot fails.
+  // Gaps and curvatures of wheel w's points and its best candidate; false if a point fails.
   struct WheelGaps {
-    double a = 0, b = 1, c = 1, sep = 1;  // gap 1, gap 2 (1 m if inactive), candidate, |ds_w|
-    double ka = 1, kb = 1;                // k_w + k_r of slots 1 and 2 [1/m]
-    ContactParams sa, sb;
+    std::array<bool, kPoints> on{};
+    std::array<double, kPoints> gap{}, kappa{};  // gap [m], k_w + k_r [1/m]
+    std::array<ContactParams, kPoints> s{};
+    double c = 1;  // candidate gap (capped)
     bool has_candidate = false;
     ContactPoint cand;
+    int n_on = 0;
+    double sep = 1;  // smallest |s_w,i - s_w,j| of active points [m]
   };
   bool wheel_gaps(double t, std::span<const double> y, int w, WheelGaps& out) const;
-  // Active-set rules of slot 2 at (t, y) (dir: root directions at an event, or null); may
-  // change the s of y. True if anything switched.
-  bool classify_second(double t, std::span<double> y, const int* dir);
+  // Active-set rules at (t, y) (dir: root directions at an event, or null); may change the
+  // s of y. True if anything switched.
+  bool classify_points(double t, std::span<double> y, const int* dir);
   // Active set of a given initial state (set_initial_state).
   void classify_initial(std::span<double> y);
   void build();
@@ -398,11 +403,11 @@ void VehicleTrackSystem::Impl::build() {
     for (int j = 0; j < nm; ++j) vr.push_back(modal(k, j));
     for (int i : vr) cl.push_back(i);
     for (int i : vr) cl.push_back(nq + i);
-    for (int i = 0; i < 8; ++i) cl.push_back(s0 + 8 * (k - 1) + i);
-    for (int i = 0; i < 8; ++i) cl.push_back(s0 + 4 * kContacts + 8 * (k - 1) + i);
+    for (int pk = 0; pk < kPoints; ++pk)
+      for (int i = 0; i < 8; ++i) cl.push_back(s0 + 4 * kContacts * pk + 8 * (k - 1) + i);
   }
   // g row r (0..15: slot 1 then slot 2) of wheelset k (0-based).
-  auto grow = [&](int k, int r) { return s0 + (r < 8 ? 8 * k + r : 4 * kContacts + 8 * k + r - 8); };
+  auto grow = [&](int k, int r) { return s0 + 4 * kContacts * (r / 8) + 8 * k + r % 8; };
   // Pattern: q-rows (I cj, -I), v-rows (K | C + cj M), contact blocks.
   std::vector<std::pair<Index, Index>> e;
   for (int i = 0; i < nq; ++i) e.emplace_back(i, i), e.emplace_back(i, nq + i);
@@ -415,7 +420,7 @@ void VehicleTrackSystem::Impl::build() {
   for (int k = 0; k < kWheelsets; ++k)
     for (int col : cols[static_cast<std::size_t>(k)]) {
       for (int r : vrows[static_cast<std::size_t>(k)]) e.emplace_back(nq + r, col);
-      for (int r = 0; r < 16; ++r) e.emplace_back(grow(k, r), col);
+      for (int r = 0; r < 8 * kPoints; ++r) e.emplace_back(grow(k, r), col);
     }
   pattern = SparsityPattern::from_entries(n, n, std::move(e));
   lin_y.assign(static_cast<std::size_t>(pattern.nnz()), 0.0);
@@ -438,7 +443,7 @@ void VehicleTrackSystem::Impl::build() {
     p.clear();
     for (int col : cl) {
       for (int r : vr) p.push_back(pattern.find(nq + r, col));
-      for (int r = 0; r < 16; ++r) p.push_back(pattern.find(grow(k, r), col));
+      for (int r = 0; r < 8 * kPoints; ++r) p.push_back(pattern.find(grow(k, r), col));
     }
   }
   tmp.resize(nq), ywork.resize(n);
@@ -494,12 +499,13 @@ void VehicleTrackSystem::Impl::solve_static() {
     if (set.count == 0)
       throw ModelError("static equilibrium: no contact point found on wheel " +
                        std::to_string(cidx));
-    for (int i = 0; i < 4; ++i) {
-      y_static[static_cast<std::size_t>(s0 + 4 * cidx + i)] = set.points[0].s(i);
-      // Slot 2 starts frozen at the same values (classify_second activates it if needed).
-      y_static[static_cast<std::size_t>(s0 + 4 * (kContacts + cidx) + i)] = set.points[0].s(i);
+    // Points >= 1 start frozen at the same values (classify_points activates them).
+    for (int k = 0; k < kPoints; ++k) {
+      for (int i = 0; i < 4; ++i)
+        y_static[static_cast<std::size_t>(s0 + 4 * (cidx + kContacts * k) + i)] = set.points[0].s(i);
+      slots[static_cast<std::size_t>(cidx)][static_cast<std::size_t>(k)] =
+          SlotState{k == 0, set.points[0].s};
     }
-    second[static_cast<std::size_t>(cidx)] = SecondSlot{false, set.points[0].s};
   }
   // Unknowns: q (without spin) and s.
   std::vector<int> unk;
@@ -510,19 +516,20 @@ void VehicleTrackSystem::Impl::solve_static() {
   }
   for (int i = s0; i < n; ++i) unk.push_back(i);
   const int nu = static_cast<int>(unk.size());
-  const int ng = 4 * kSlots;  // g rows (both slots)
+  const int ng = 4 * kSlots;  // g rows (all points)
   std::vector<double> zero(static_cast<std::size_t>(n), 0.0), res(static_cast<std::size_t>(n));
   auto eval = [&](const std::vector<double>& yy, Eigen::VectorXd& r) {
     // Equations: v-rows (with v = v' = 0) and g rows; spin rows dropped.
     Eigen::Map<const Eigen::VectorXd> q(yy.data(), nq);
     Eigen::VectorXd fv = stiff * q - fg;
-    std::array<double, 16> g{};
+    std::array<double, 8 * kPoints> g{};
     for (int w = 1; w <= kWheelsets; ++w) {
       Eigen::VectorXd f(static_cast<Eigen::Index>(vrows[0].size()));
       if (!wheelset_terms(0.0, yy, w, f, g)) return false;
       const auto& vr = vrows[static_cast<std::size_t>(w - 1)];
       for (std::size_t i = 0; i < vr.size(); ++i) fv(vr[i]) -= f(static_cast<Eigen::Index>(i));
-      for (int i = 0; i < 16; ++i) r(nu - ng + 16 * (w - 1) + i) = g[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 8 * kPoints; ++i)
+        r(nu - ng + 8 * kPoints * (w - 1) + i) = g[static_cast<std::size_t>(i)];
     }
     for (int i = 0; i < nu - ng; ++i) r(i) = fv(unk[static_cast<std::size_t>(i)]);
     return true;
@@ -538,12 +545,12 @@ void VehicleTrackSystem::Impl::solve_static() {
   if (!eval(y_static, r))
     throw ModelError("static equilibrium: contact evaluation failed at the start");
   int it = 0;
-  // Newton with an active-set update of the second contact points after every step: a
+  // Newton with an active-set update of the extra contact points after every step: a
   // candidate closer than h_on becomes slot 2 (e.g. the flange under a lateral load).
   for (; it < 80; ++it) {
     if (it > 0) {
       std::span<double> ys(y_static);
-      if (classify_second(0.0, ys, nullptr) && !eval(y_static, r))
+      if (classify_points(0.0, ys, nullptr) && !eval(y_static, r))
         throw ModelError("static equilibrium: contact evaluation failed after a contact switch");
     }
     const double r0n = norm(r);
@@ -570,12 +577,12 @@ void VehicleTrackSystem::Impl::solve_static() {
     if (!ok) {
       // Stuck (e.g. a flange not yet in the active set): switch contacts if that helps.
       std::span<double> ys(y_static);
-      if (classify_second(0.0, ys, nullptr) && eval(y_static, r)) continue;
+      if (classify_points(0.0, ys, nullptr) && eval(y_static, r)) continue;
       break;
     }
     if (dz.lpNorm<Eigen::Infinity>() < 1e-13) {
       std::span<double> ys(y_static);
-      if (classify_second(0.0, ys, nullptr)) {
+      if (classify_points(0.0, ys, nullptr)) {
         if (!eval(y_static, r)) throw ModelError("static equilibrium: contact switch failed");
         continue;
       }
@@ -583,7 +590,7 @@ void VehicleTrackSystem::Impl::solve_static() {
       break;
     }
   }
-  second_init = second;
+  slots_init = slots;
   static_iters = it;
   static_res = norm(r);
   if (!(static_res < 1e-6))
@@ -593,92 +600,143 @@ void VehicleTrackSystem::Impl::solve_static() {
 
 bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, int w,
                                           WheelGaps& out) const {
-  WheelContactState st;
+  const std::size_t iw = static_cast<std::size_t>(w);
   PoseVector pv;
   RailPose rail;
-  if (!eval_contact(t, y, w, nullptr, nullptr, &st, &pv, &rail)) return false;
-  const std::size_t iw = static_cast<std::size_t>(w);
-  auto params = [&](int c) {
-    const std::size_t b = static_cast<std::size_t>(s0 + 4 * c);
-    return ContactParams(y[b], y[b + 1], y[b + 2], y[b + 3]);
-  };
-  out.a = st.gap, out.ka = st.relative_curvature, out.sa = params(w),
-  out.sb = params(kContacts + w);
-  double ex[2] = {out.sa[0], out.sb[0]};
-  int nex = 1;
-  out.b = 1.0, out.sep = 1.0;
-  if (second[iw].active) {
-    WheelContactState sb;
-    if (!eval_contact(t, y, kContacts + w, nullptr, nullptr, &sb)) return false;
-    out.b = sb.gap, out.kb = sb.relative_curvature, out.sep = std::abs(out.sa[0] - out.sb[0]);
-    nex = 2;
+  std::array<double, kPoints> ex{};
+  int nex = 0;
+  double kmin = 1e300;
+  out.n_on = 0, out.sep = 1.0;
+  for (int k = 0; k < kPoints; ++k) {
+    const std::size_t ik = static_cast<std::size_t>(k);
+    const std::size_t b = static_cast<std::size_t>(s0 + 4 * (w + kContacts * k));
+    out.s[ik] = ContactParams(y[b], y[b + 1], y[b + 2], y[b + 3]);
+    out.on[ik] = k == 0 || slots[iw][ik].active;
+    out.gap[ik] = 1.0, out.kappa[ik] = 1.0;
+    if (!out.on[ik]) continue;
+    WheelContactState st;
+    if (!eval_contact(t, y, w + kContacts * k, nullptr, nullptr, &st, k == 0 ? &pv : nullptr,
+                      k == 0 ? &rail : nullptr))
+      return false;
+    out.gap[ik] = st.gap, out.kappa[ik] = st.relative_curvature;
+    kmin = std::min(kmin, st.relative_curvature);
+    for (int j = 0; j < nex; ++j)
+      out.sep = std::min(out.sep, std::abs(ex[static_cast<std::size_t>(j)] - out.s[ik][0]));
+    ex[static_cast<std::size_t>(nex++)] = out.s[ik][0];
+    ++out.n_on;
   }
   const WheelRailPair& pair = geom.pair(w % 2 ? Side::right : Side::left);
   // Near a fold a new minimum is born next to the dying one: search at every call there.
-  if (std::min(out.ka, out.kb) < k_watch) trackers[iw].reset();
-  out.c = trackers[iw].update(pair, pv, rail, std::span<const double>(ex, static_cast<std::size_t>(nex)),
+  if (kmin < k_watch) trackers[iw].reset();
+  out.c = trackers[iw].update(pair, pv, rail,
+                              std::span<const double>(ex.data(), static_cast<std::size_t>(nex)),
                               sp_opt, &out.cand);
   out.has_candidate = trackers[iw].count() > 0;
   return true;
 }
 
-// Active-set rules of the second contact slot (docs/coupled-model.md, "Contact events"),
-// applied at an event (dir = root directions) or in the static solve (dir = null):
-//   slot 2 off, candidate gap < h_on              -> slot 2 takes the candidate;
-//   slot 2 on,  its gap > h_off                   -> slot 2 off (frozen);
-//   slot 2 on,  slot 1 gap > h_off                -> slot 1 takes slot 2's point, slot 2 off;
-//   slot 2 on,  the two points within d_merge     -> merged into slot 1 (the smaller gap);
-//   slot 2 on,  a third candidate penetrates      -> it replaces the slot with the larger gap;
-//   slot 1 folds (k_w + k_r < k_fold)             -> slot 1 takes slot 2's point (slot 2 off),
-//                                                    or else jumps to the best candidate;
-//   slot 2 folds                                  -> slot 2 off.
-// h_on < h_off and both are positive gaps, where the Hertz force is zero: a switch never
-// changes the forces, and a new switch needs the gap to travel h_off - h_on first.
-bool VehicleTrackSystem::Impl::classify_second(double t, std::span<double> y, const int* dir) {
+// Active-set rules of the extra points (docs/coupled-model.md, "Contact events"), applied at
+// an event (dir = root directions) or in the static solve (dir = null), first match wins,
+// repeated until none applies:
+//   1. a point folds (k_w + k_r < k_fold): an extra point goes off; point 0 takes the active
+//      extra point with the smallest gap (which goes off), or else jumps to the candidate;
+//   2. an extra point's gap > h_off                     -> it goes off (frozen);
+//   3. point 0's gap > h_off with extra points on       -> it takes the one with the smallest
+//      gap (which goes off);
+//   4. two points within d_merge on the wheel            -> the one with the larger gap goes;
+//   5. the candidate's gap < h_on and an extra slot free -> the candidate becomes active;
+//   6. no slot free and the candidate penetrates         -> it replaces the point with the
+//      largest gap (counted in dropped_loaded if that one was loaded).
+// h_on < h_off and both are positive gaps, where the Hertz force is zero: switches 2, 3 and
+// 5 never change the forces, and undoing one needs the gap to travel h_off - h_on first.
+bool VehicleTrackSystem::Impl::classify_points(double t, std::span<double> y, const int* dir) {
   bool any = false;
   auto set_s = [&](int c, const ContactParams& v) {
     for (int i = 0; i < 4; ++i) y[static_cast<std::size_t>(s0 + 4 * c + i)] = v(i);
   };
   for (int w = 0; w < kContacts; ++w) {
-    auto& sl = second[static_cast<std::size_t>(w)];
-    WheelGaps wg;
-    if (!wheel_gaps(t, y, w, wg)) continue;
-    // At an event the located state lies just past the crossing; a 1e-9 m slack makes the
-    // rule fire for the root that triggered it even if it is numerically at the threshold.
-    auto slack = [&](int r) { return dir && dir[r * kContacts + w] != 0 ? 1e-9 : 0.0; };
-    bool changed = false;
-    if (wg.ka < k_fold + slack(5)) {
-      if (sl.active) {
-        set_s(w, wg.sb);
-        sl = SecondSlot{false, wg.sb}, changed = true;
-      } else if (wg.has_candidate) {
-        set_s(w, wg.cand.s), changed = true;
+    auto& sl = slots[static_cast<std::size_t>(w)];
+    for (int pass = 0; pass < 2 * kPoints + 2; ++pass) {
+      WheelGaps wg;
+      if (!wheel_gaps(t, y, w, wg)) break;
+      // At an event the located state lies just past the crossing; a 1e-9 slack makes the
+      // rule fire for the root that triggered it even if it is numerically at the threshold.
+      auto slack = [&](int r) {
+        return pass == 0 && dir && dir[r * kContacts + w] != 0 ? 1e-9 : 0.0;
+      };
+      auto off = [&](int k) {
+        sl[static_cast<std::size_t>(k)] = SlotState{false, wg.s[static_cast<std::size_t>(k)]};
+      };
+      auto best_extra = [&]() {  // active extra point with the smallest gap, or -1
+        int b = -1;
+        for (int k = 1; k < kPoints; ++k)
+          if (wg.on[static_cast<std::size_t>(k)] &&
+              (b < 0 || wg.gap[static_cast<std::size_t>(k)] < wg.gap[static_cast<std::size_t>(b)]))
+            b = k;
+        return b;
+      };
+      auto into_first = [&](int k) {  // point 0 takes point k, which goes off
+        set_s(w, wg.s[static_cast<std::size_t>(k)]);
+        off(k);
+      };
+      int free_k = -1;
+      for (int k = kPoints - 1; k >= 1; --k)
+        if (!wg.on[static_cast<std::size_t>(k)]) free_k = k;
+      bool changed = false;
+      // 1. folds.
+      for (int k = kPoints - 1; k >= 1 && !changed; --k)
+        if (wg.on[static_cast<std::size_t>(k)] &&
+            wg.kappa[static_cast<std::size_t>(k)] < k_fold + slack(kPoints + 3 + k))
+          off(k), changed = true;
+      if (!changed && wg.kappa[0] < k_fold + slack(kPoints + 3)) {
+        const int b = best_extra();
+        if (b > 0) {
+          into_first(b), changed = true;
+        } else if (wg.has_candidate) {
+          set_s(w, wg.cand.s), changed = true;
+        }
+        if (changed) ++fold_jumps;
       }
-      if (changed) ++fold_jumps;
-    } else if (sl.active && wg.kb < k_fold) {
-      sl = SecondSlot{false, wg.sb}, changed = true;
-    } else if (!sl.active) {
-      if (wg.has_candidate && wg.c < h_on + slack(1)) {
-        set_s(kContacts + w, wg.cand.s);
-        sl.active = true, changed = true;
+      // 2. an extra point lifts off.
+      for (int k = 1; k < kPoints && !changed; ++k)
+        if (wg.on[static_cast<std::size_t>(k)] &&
+            wg.gap[static_cast<std::size_t>(k)] > h_off - slack(1 + k))
+          off(k), changed = true;
+      // 3. point 0 lifts off while an extra point is on.
+      if (!changed && wg.gap[0] > h_off - slack(kPoints + 1)) {
+        const int b = best_extra();
+        if (b > 0) into_first(b), changed = true;
       }
-    } else if (wg.b > h_off - slack(1)) {
-      sl = SecondSlot{false, wg.sb}, changed = true;
-    } else if (wg.a > h_off - slack(2)) {
-      set_s(w, wg.sb);
-      sl = SecondSlot{false, wg.sb}, changed = true;
-    } else if (wg.sep < d_merge + slack(4)) {
-      if (wg.b < wg.a) set_s(w, wg.sb);
-      sl = SecondSlot{false, wg.sb}, changed = true;
-    } else if (wg.has_candidate && wg.c < slack(3)) {
-      const bool replace_first = wg.a > wg.b;
-      if ((replace_first ? wg.a : wg.b) < 0) ++dropped_loaded;
-      set_s(replace_first ? w : kContacts + w, wg.cand.s);
-      changed = true;
-    }
-    if (changed) {
-      // Re-solve the new point(s) at this state (warm start) so the state is consistent.
-      trackers[static_cast<std::size_t>(w)].reset();
+      // 4. merge.
+      for (int i = 0; i < kPoints && !changed; ++i)
+        for (int j = i + 1; j < kPoints && !changed; ++j) {
+          const std::size_t ii = static_cast<std::size_t>(i), jj = static_cast<std::size_t>(j);
+          if (!wg.on[ii] || !wg.on[jj] ||
+              std::abs(wg.s[ii][0] - wg.s[jj][0]) >= d_merge + slack(kPoints + 2))
+            continue;
+          if (i == 0 && wg.gap[jj] < wg.gap[0]) {
+            into_first(j);
+          } else if (i > 0 && wg.gap[jj] < wg.gap[ii]) {
+            off(i);
+          } else {
+            off(j);
+          }
+          changed = true;
+        }
+      // 5. activation; 6. overflow.
+      if (!changed && wg.has_candidate && free_k > 0 && wg.c < h_on + slack(1)) {
+        set_s(w + kContacts * free_k, wg.cand.s);
+        sl[static_cast<std::size_t>(free_k)].active = true, changed = true;
+      } else if (!changed && wg.has_candidate && free_k < 0 && wg.c < slack(1)) {
+        int worst = 0;
+        for (int k = 1; k < kPoints; ++k)
+          if (wg.gap[static_cast<std::size_t>(k)] > wg.gap[static_cast<std::size_t>(worst)])
+            worst = k;
+        if (wg.gap[static_cast<std::size_t>(worst)] < 0) ++dropped_loaded;
+        set_s(w + kContacts * worst, wg.cand.s), changed = true;
+      }
+      if (!changed) break;
+      trackers[static_cast<std::size_t>(w)].reset();  // the excluded points changed
       any = true;
     }
   }
@@ -686,27 +744,35 @@ bool VehicleTrackSystem::Impl::classify_second(double t, std::span<double> y, co
 }
 
 void VehicleTrackSystem::Impl::classify_initial(std::span<double> y) {
-  // Slot 2 of a given state: active if its stored point is a converged minimum away from
-  // slot 1 with gap <= h_off; otherwise frozen there. Then the event rules.
+  // Extra points of a given state: active if the stored point is a converged minimum away
+  // from the points before it with gap <= h_off; otherwise frozen there. Then the rules.
   for (int w = 0; w < kContacts; ++w) {
-    auto& sl = second[static_cast<std::size_t>(w)];
-    const std::size_t b = static_cast<std::size_t>(s0 + 4 * (kContacts + w));
-    ContactParams sb(y[b], y[b + 1], y[b + 2], y[b + 3]);
-    sl = SecondSlot{false, sb};
+    auto& sl = slots[static_cast<std::size_t>(w)];
     WheelContactState st;
     PoseVector pv;
     RailPose rail;
-    if (!eval_contact(0.0, y, w, nullptr, nullptr, &st, &pv, &rail)) continue;
-    const double ex[1] = {y[static_cast<std::size_t>(s0 + 4 * w)]};
-    ContactPoint p;
-    if (track_point(geom.pair(w % 2 ? Side::right : Side::left), pv, rail, ex, sp_opt, sb, &p) &&
-        p.gap <= h_off) {
-      for (int i = 0; i < 4; ++i) y[b + static_cast<std::size_t>(i)] = sb(i);
-      sl.active = true;
+    const bool ok = eval_contact(0.0, y, w, nullptr, nullptr, &st, &pv, &rail);
+    std::array<double, kPoints> ex{};
+    ex[0] = y[static_cast<std::size_t>(s0 + 4 * w)];
+    int nex = 1;
+    for (int k = 1; k < kPoints; ++k) {
+      const std::size_t b = static_cast<std::size_t>(s0 + 4 * (w + kContacts * k));
+      ContactParams sk(y[b], y[b + 1], y[b + 2], y[b + 3]);
+      sl[static_cast<std::size_t>(k)] = SlotState{false, sk};
+      ContactPoint p;
+      if (ok &&
+          track_point(geom.pair(w % 2 ? Side::right : Side::left), pv, rail,
+                      std::span<const double>(ex.data(), static_cast<std::size_t>(nex)), sp_opt,
+                      sk, &p) &&
+          p.gap <= h_off) {
+        for (int i = 0; i < 4; ++i) y[b + static_cast<std::size_t>(i)] = sk(i);
+        sl[static_cast<std::size_t>(k)].active = true;
+        ex[static_cast<std::size_t>(nex++)] = sk[0];
+      }
     }
     trackers[static_cast<std::size_t>(w)].reset();
   }
-  classify_second(0.0, y, nullptr);
+  classify_points(0.0, y, nullptr);
 }
 
 VehicleTrackSystem::VehicleTrackSystem(const SystemConfig& config) {
@@ -720,7 +786,7 @@ void VehicleTrackSystem::set_initial_state(std::span<const double> y0) {
   if (y0.size() != size()) throw std::invalid_argument("set_initial_state: wrong size");
   impl_->y_init.assign(y0.begin(), y0.end());
   impl_->classify_initial(impl_->y_init);
-  impl_->second_init = impl_->second;
+  impl_->slots_init = impl_->slots;
 }
 std::span<const double> VehicleTrackSystem::static_state() const { return impl_->y_static; }
 VehicleTrackSystem::~VehicleTrackSystem() = default;
@@ -757,11 +823,9 @@ bool VehicleTrackSystem::residual(double t, std::span<const double> y, std::span
     if (!s.wheelset_terms(t, y, w, s.fl[0], s.gl[0])) return false;
     const auto& vr = s.vrows[static_cast<std::size_t>(w - 1)];
     for (std::size_t i = 0; i < vr.size(); ++i) rv(vr[i]) -= s.fl[0](static_cast<Eigen::Index>(i));
-    for (int i = 0; i < 8; ++i) {
-      res[static_cast<std::size_t>(s.s0 + 8 * (w - 1) + i)] = s.gl[0][static_cast<std::size_t>(i)];
-      res[static_cast<std::size_t>(s.s0 + 4 * kContacts + 8 * (w - 1) + i)] =
-          s.gl[0][static_cast<std::size_t>(8 + i)];
-    }
+    for (int r = 0; r < 8 * kPoints; ++r)
+      res[static_cast<std::size_t>(s.s0 + 4 * kContacts * (r / 8) + 8 * (w - 1) + r % 8)] =
+          s.gl[0][static_cast<std::size_t>(r)];
   }
   return true;
 }
@@ -792,7 +856,7 @@ bool VehicleTrackSystem::jacobian(double t, std::span<const double> y, std::span
       for (std::size_t r = 0; r < nr; ++r)
         values[static_cast<std::size_t>(pos[p++])] -=
             (s.fl[1](static_cast<Eigen::Index>(r)) - s.fl[0](static_cast<Eigen::Index>(r))) / h;
-      for (std::size_t r = 0; r < 16; ++r)
+      for (std::size_t r = 0; r < 8 * kPoints; ++r)
         values[static_cast<std::size_t>(pos[p++])] += (s.gl[1][r] - s.gl[0][r]) / h;
     }
   }
@@ -806,66 +870,69 @@ void VehicleTrackSystem::variable_kinds(std::span<VariableKind> kinds) const {
 }
 
 void VehicleTrackSystem::initial_guess(std::span<double> y0, std::span<double> yp0) const {
-  // A solve starts from the initial state's active set of second points.
-  impl_->second = impl_->second_init;
+  // A solve starts from the initial state's active set of contact points.
+  impl_->slots = impl_->slots_init;
   for (auto& tr : impl_->trackers) tr.reset();
   std::copy(impl_->y_init.begin(), impl_->y_init.end(), y0.begin());
   std::fill(yp0.begin(), yp0.end(), 0.0);
 }
 
-std::size_t VehicleTrackSystem::num_roots() const { return 7 * kContacts; }
-// Roots (docs/coupled-model.md, "Contact events"), r * 8 + w for wheel w = 0..7:
-//   r = 0: gap of slot 1 [m] (rising: loss of contact, falling: recovery; no switch);
-//   r = 1: slot 2 off: candidate gap - h_on (falling: activate); on: gap 2 - h_off (rising: off);
-//   r = 2: slot 2 on: gap 1 - h_off (rising: slot 1 lifted, slot 2 takes over); off: 1;
-//   r = 3: slot 2 on: gap of a third candidate (falling: it penetrates); off: 1;
-//   r = 4: slot 2 on: |s_w1 - s_w2| - d_merge (falling: the points merge); off: 1;
-//   r = 5: k_w + k_r - k_fold of slot 1 [1/m] (falling: the point folds away);
-//   r = 6: the same for slot 2 (on), 1 (off).
+std::size_t VehicleTrackSystem::num_roots() const { return kRootsPerWheel * kContacts; }
+// Roots (docs/coupled-model.md, "Contact events"), r * 8 + w for wheel w = 0..7, with K
+// points per wheel (K = kPoints):
+//   r = 0:        gap of point 0 [m] (rising: loss of contact, falling: recovery; no switch);
+//   r = 1:        candidate gap - h_on if an extra slot is free, else the candidate gap
+//                 (falling: activate / overflow);
+//   r = 1 + k:    extra point k (1..K-1) on: its gap - h_off (rising: off); off: 1;
+//   r = K + 1:    an extra point on: gap of point 0 - h_off (rising: point 0 lifted); else 1;
+//   r = K + 2:    two points on: their smallest distance on the wheel - d_merge; else 1;
+//   r = K + 3 + k: point k on: k_w + k_r - k_fold [1/m] (falling: it folds away); off: 1.
 bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<const double>,
                                std::span<double> g) {
   const Impl& s = *impl_;
   for (int w = 0; w < kContacts; ++w) {
     Impl::WheelGaps wg;
     if (!s.wheel_gaps(t, y, w, wg)) return false;
-    auto at5 = [&](int r) -> double& { return g[static_cast<std::size_t>(r * kContacts + w)]; };
-    at5(5) = wg.ka - s.k_fold;
-    at5(6) = s.second[static_cast<std::size_t>(w)].active ? wg.kb - s.k_fold : 1.0;
-    const bool on = s.second[static_cast<std::size_t>(w)].active;
     auto at = [&](int r) -> double& { return g[static_cast<std::size_t>(r * kContacts + w)]; };
-    at(0) = wg.a;
-    at(1) = on ? wg.b - s.h_off : wg.c - s.h_on;
-    at(2) = on ? wg.a - s.h_off : 1.0;
-    at(3) = on ? wg.c : 1.0;
-    at(4) = on ? wg.sep - s.d_merge : 1.0;
+    bool any_extra = false, free = false;
+    for (int k = 1; k < kPoints; ++k) {
+      const bool on = wg.on[static_cast<std::size_t>(k)];
+      any_extra |= on, free |= !on;
+      at(1 + k) = on ? wg.gap[static_cast<std::size_t>(k)] - s.h_off : 1.0;
+    }
+    at(0) = wg.gap[0];
+    at(1) = free ? wg.c - s.h_on : wg.c;
+    at(kPoints + 1) = any_extra ? wg.gap[0] - s.h_off : 1.0;
+    at(kPoints + 2) = wg.n_on >= 2 ? wg.sep - s.d_merge : 1.0;
+    for (int k = 0; k < kPoints; ++k)
+      at(kPoints + 3 + k) =
+          wg.on[static_cast<std::size_t>(k)] ? wg.kappa[static_cast<std::size_t>(k)] - s.k_fold : 1.0;
   }
   return true;
 }
 
 EventAction VehicleTrackSystem::handle_event(double t, std::span<double> y, std::span<double>,
                                              std::span<const int> direction) {
-  // Only switches matter; root 0 (loss / regain of slot 1) changes nothing in the DAE.
+  // Only switches matter; root 0 (loss / regain of point 0) changes nothing in the DAE.
   bool relevant = false;
   for (std::size_t i = kContacts; i < direction.size(); ++i) relevant |= direction[i] != 0;
+  if (!relevant) return EventAction::Continue;
   if (std::getenv("RAILFLEX_DEBUG_EVENTS")) {  // DEBUG
     std::fprintf(stderr, "event t %.6f:", t);
     for (std::size_t i = 0; i < direction.size(); ++i)
       if (direction[i]) std::fprintf(stderr, " r%zu.w%zu%+d", i / 8, i % 8, direction[i]);
-    for (int w = 0; w < kContacts; ++w) {
-      Impl::WheelGaps wg;
-      if (impl_->wheel_gaps(t, y, w, wg) && (direction[w + 8] || direction[w + 16] || direction[w+24] || direction[w+32] || direction[w+40] || direction[w+48]))
-        std::fprintf(stderr, " [w%d on %d a %.2e b %.2e c %.2e sep %.2e ka %.2f kb %.2f sa %.1f sb %.1f sc %.1f]", w,
-                     (int)impl_->second[w].active, wg.a, wg.b, wg.c, wg.sep, wg.ka, wg.kb, wg.sa[0]*1e3, wg.sb[0]*1e3, wg.cand.s[0]*1e3);
-    }
     std::fprintf(stderr, "\n");
   }
-  if (!relevant) return EventAction::Continue;
-  return impl_->classify_second(t, y, direction.data()) ? EventAction::Reinitialise
+  return impl_->classify_points(t, y, direction.data()) ? EventAction::Reinitialise
                                                         : EventAction::Continue;
 }
 
-bool VehicleTrackSystem::second_point_active(int wheel) const {
-  return impl_->second.at(static_cast<std::size_t>(wheel)).active;
+int VehicleTrackSystem::points_per_wheel() const { return kPoints; }
+int VehicleTrackSystem::active_points(int wheel) const {
+  const auto& sl = impl_->slots.at(static_cast<std::size_t>(wheel));
+  int n = 1;
+  for (int k = 1; k < kPoints; ++k) n += sl[static_cast<std::size_t>(k)].active;
+  return n;
 }
 long VehicleTrackSystem::dropped_loaded_contacts() const { return impl_->dropped_loaded; }
 long VehicleTrackSystem::fold_jumps() const { return impl_->fold_jumps; }
@@ -878,7 +945,8 @@ long VehicleTrackSystem::candidate_searches() const {
 bool VehicleTrackSystem::contact_state(double t, std::span<const double> y, int c,
                                        WheelContactState& out) const {
   if (c < 0 || c >= kSlots) return false;
-  if (c >= kContacts && !impl_->second[static_cast<std::size_t>(c - kContacts)].active) {
+  if (c >= kContacts && !impl_->slots[static_cast<std::size_t>(c % kContacts)]
+                                    [static_cast<std::size_t>(c / kContacts)].active) {
     out = WheelContactState{};
     out.gap = 1.0;  // frozen slot: no contact
     return true;
@@ -893,7 +961,10 @@ double VehicleTrackSystem::energy(double t, std::span<const double> y) const {
   // Contact potential: int N d(delta) = 2/5 C_H delta^(5/2).
   for (int c = 0; c < kSlots; ++c) {
     WheelContactState st;
-    if (c >= kContacts && !s.second[static_cast<std::size_t>(c - kContacts)].active) continue;
+    if (c >= kContacts &&
+        !s.slots[static_cast<std::size_t>(c % kContacts)][static_cast<std::size_t>(c / kContacts)]
+             .active)
+      continue;
     if (s.eval_contact(t, y, c, nullptr, nullptr, &st) && st.gap < 0)
       e += 0.4 * st.c_hertz * std::pow(-st.gap, 2.5);
   }
@@ -911,7 +982,7 @@ std::string wheel_name(int c) {
 const char* kWheelChannels[] = {"normal_force",  "lateral_force", "vertical_force", "creep_force_x",
                                 "creep_force_y", "creepage_x",    "creepage_y",     "creepage_spin",
                                 "y_wheel",       "y_rail",        "q_over_p"};
-const char* kPointChannels[] = {"contact_angle", "normal_force_2", "contact_angle_2",
+const char* kPointChannels[] = {"contact_angle", "normal_force_2", "n_points",
                                 "flange_normal_force"};
 const char* kWheelUnits[] = {"N", "N", "N", "N", "N", "-", "-", "1/m", "m", "m", "-"};
 }  // namespace
@@ -947,7 +1018,7 @@ std::vector<std::string> VehicleTrackSystem::output_units() const {
     for (const char* u : {"m/s^2", "m/s^2", "rad/s^2", "rad/s^2", "rad/s^2"}) out.push_back(u);
   for (int i = 0; i < 4; ++i) out.push_back("m");
   for (int c = 0; c < kContacts; ++c)
-    for (const char* u : {"rad", "N", "rad", "N"}) out.push_back(u);
+    for (const char* u : {"rad", "N", "-", "N"}) out.push_back(u);
   return out;
 }
 
@@ -955,32 +1026,34 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
                                  std::span<double> out) const {
   const Impl& s = *impl_;
   std::size_t o = 0;
-  std::array<WheelContactState, kContacts> second_state{};
+  // Per wheel: totals over its active points (docs/channels.md).
+  struct Totals {
+    double n_first = 0, angle_first = 0, n_extra = 0, n_flange = 0;
+    bool ok = true;
+  };
+  std::array<Totals, kContacts> tot{};
   for (int c = 0; c < kContacts; ++c) {
-    WheelContactState st, st2;
-    bool ok = s.eval_contact(t, y, c, nullptr, nullptr, &st);
-    const bool on = s.second[static_cast<std::size_t>(c)].active;
-    if (on) ok = ok && s.eval_contact(t, y, kContacts + c, nullptr, nullptr, &st2);
-    second_state[static_cast<std::size_t>(c)] = st2;
+    Totals& T = tot[static_cast<std::size_t>(c)];
+    double n_sum = 0, lat = 0, vert = 0, fx = 0, fy = 0, n_main = -1;
+    WheelContactState main;
+    for (int k = 0; k < kPoints; ++k) {
+      if (k > 0 && !s.slots[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)].active) continue;
+      WheelContactState st;
+      T.ok = T.ok && s.eval_contact(t, y, c + kContacts * k, nullptr, nullptr, &st);
+      // Forces of the wheel ON THE RAIL in the track frame: minus the force on the wheel.
+      n_sum += st.normal_force, lat -= st.force_track[1], vert -= st.force_track[2];
+      fx += st.creep_fx, fy += st.creep_fy;
+      if (st.normal_force > n_main) n_main = st.normal_force, main = st;
+      if (k == 0) T.n_first = st.normal_force, T.angle_first = st.contact_angle;
+      if (k > 0) T.n_extra += st.normal_force;
+      if (st.contact_angle > kFlangeAngle) T.n_flange += st.normal_force;
+    }
     const double nan = std::nan("");
     const double field = c % 2 ? 1.0 : -1.0;  // field side: +y right wheel, -y left
-    // Totals of both points. Forces of the wheel ON THE RAIL in the track frame: minus the
-    // force on the wheel. Creepages and positions: of the point with the larger load.
-    const double lat = -st.force_track[1] - st2.force_track[1],
-                 vert = -st.force_track[2] - st2.force_track[2];
-    const WheelContactState& m = st2.normal_force > st.normal_force ? st2 : st;
-    const double vals[] = {st.normal_force + st2.normal_force,
-                           lat,
-                           vert,
-                           st.creep_fx + st2.creep_fx,
-                           st.creep_fy + st2.creep_fy,
-                           m.xi,
-                           m.eta,
-                           m.phi,
-                           m.y_wheel,
-                           m.y_rail,
-                           vert > 0 ? field * lat / vert : 0.0};
-    for (double x : vals) out[o++] = ok ? x : nan;
+    // Creepages and positions: of the point with the largest normal force.
+    const double vals[] = {n_sum, lat, vert, fx, fy, main.xi, main.eta, main.phi,
+                           main.y_wheel, main.y_rail, vert > 0 ? field * lat / vert : 0.0};
+    for (double x : vals) out[o++] = T.ok ? x : nan;
   }
   Eigen::Map<const Eigen::VectorXd> acc(yp.data() + s.nq, s.nq);
   for (const auto& map : s.axle_box_maps) {
@@ -1000,19 +1073,15 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
   RailOffsets ro;
   if (s.cfg.irregularity) ro = s.cfg.irregularity->at(x);
   out[o++] = ro.z[0], out[o++] = ro.y[0], out[o++] = ro.z[1], out[o++] = ro.y[1];
-  // Per point (docs/channels.md): slot-1 contact angle, slot-2 normal force and contact
-  // angle (0 when slot 2 is off), normal force of the points with contact angle > 1 rad.
+  // Per point (docs/channels.md): contact angle of point 0, normal force of the extra points,
+  // number of active points, normal force of the points with contact angle > 1 rad.
   for (int c = 0; c < kContacts; ++c) {
-    WheelContactState st;
-    const bool ok = s.eval_contact(t, y, c, nullptr, nullptr, &st);
-    const WheelContactState& st2 = second_state[static_cast<std::size_t>(c)];
+    const Totals& T = tot[static_cast<std::size_t>(c)];
     const double nan = std::nan("");
-    out[o++] = ok ? st.contact_angle : nan;
-    out[o++] = st2.normal_force;
-    out[o++] = st2.contact_angle;
-    out[o++] = ok ? (st.contact_angle > kFlangeAngle ? st.normal_force : 0.0) +
-                        (st2.contact_angle > kFlangeAngle ? st2.normal_force : 0.0)
-                  : nan;
+    out[o++] = T.ok ? T.angle_first : nan;
+    out[o++] = T.ok ? T.n_extra : nan;
+    out[o++] = static_cast<double>(active_points(c));
+    out[o++] = T.ok ? T.n_flange : nan;
   }
 }
 
@@ -1028,7 +1097,9 @@ std::string VehicleTrackSystem::variable_name(std::size_t i) const {
   if (ii < s.s0) return qname(ii - s.nq) + "'";
   const int c = (ii - s.s0) / 4, p = (ii - s.s0) % 4;
   static const char* pn[] = {"s_w", "theta", "x_r", "s_r"};
-  return wheel_name(c % kContacts) + (c < kContacts ? "." : ".2.") + pn[p];
+  std::string point = ".";
+  if (c >= kContacts) point += static_cast<char>('1' + c / kContacts), point += '.';
+  return wheel_name(c % kContacts) + point + pn[p];
 }
 
 }  // namespace railflex::model

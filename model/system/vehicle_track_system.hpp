@@ -81,9 +81,11 @@ class VehicleTrackSystem final : public DaeSystem {
   int num_vehicle_dofs() const;  // first num_vehicle_dofs() entries of q
   int num_modes_per_wheelset() const;
   int num_contacts() const;                       // 8 (one per wheel, w1l, w1r, ..., w4r)
-  // Second contact point of wheel w (0..7), slot w + 8 of contact_state(): active now?
-  bool second_point_active(int wheel) const;
-  // Loaded points given up for a penetrating third point (0 unless the 2 slots overflowed).
+  // Contact points per wheel (3): point k of wheel w is contact slot w + 8 k of
+  // contact_state(); point 0 is always active, the others when the events made them so.
+  int points_per_wheel() const;
+  int active_points(int wheel) const;  // 1..points_per_wheel(), now
+  // Loaded points given up for a penetrating extra point (0 unless all slots were in use).
   long dropped_loaded_contacts() const;
   long candidate_searches() const;  // global searches done for second-point candidates
   long fold_jumps() const;          // first points moved at a fold (their minimum vanished)
@@ -91,9 +93,8 @@ class VehicleTrackSystem final : public DaeSystem {
   const Vehicle& vehicle() const;
   const SystemConfig& config() const;
 
-  // Contact state of contact slot c at (t, y): c = 0..7 the first point of wheel c,
-  // c = 8..15 the second point of wheel c - 8 (zero force, gap 1 m when inactive);
-  // false if the geometry failed.
+  // Contact state of contact slot c at (t, y): point c / 8 of wheel c % 8 (c < 8: the first
+  // point; zero force and gap 1 m for an inactive point); false if the geometry failed.
   bool contact_state(double t, std::span<const double> y, int c, WheelContactState& out) const;
   // Mechanical energy at y: 1/2 v^T M v + 1/2 q^T K q - f_g^T q (+ contact potential
   // int N d(delta) = 2/5 C_H delta^(5/2) with C_H frozen at y) [J].

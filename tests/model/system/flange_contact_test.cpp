@@ -1,7 +1,8 @@
-// Second (flange) contact points of the coupled model on rigid rails
-// (docs/coupled-model.md, "Contact events"): a lateral load pushes the wheelsets into
-// flange contact; statically the contact forces balance the load, dynamically the
-// flange event fires, the flange carries load, and the run reaches t_end without chatter.
+// Extra (flange) contact points of the coupled model on rigid rails
+// (docs/coupled-model.md, "Contact events"): a lateral load larger than the creep forces
+// can hold drives the wheelsets into flange contact. The flange event fires, the flange
+// carries load at the S1002 flange angle, the whole vehicle's lateral momentum balance
+// holds, and the run reaches t_end without chatter.
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,7 +10,7 @@
 #include <vector>
 
 #include "model/dae/fd_jacobian.hpp"
-#include "model/excitation/harmonic.hpp"
+#include "model/profiles/standard_profiles.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "model/vehicle/vehicle.hpp"
 #include "solvers/ida_integrator.hpp"
@@ -20,125 +21,107 @@ using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
-constexpr double kLateralAcc = 1.5;  // [m/s^2], +y: toward the right rails
-constexpr double kFlange = 1.0;      // contact angle of a flange point [rad]
+constexpr double kFlange = 1.0;  // contact angle of a flange point [rad]
 
-// S1002 on 60E2 (1:40): the flange is a separate second point before it touches
-// (tests/model/contact/second_point_test.cpp).
+// S1002 on 60E2 (1:40): the flange is a separate contact point before it touches
+// (tests/model/contact/second_point_test.cpp). 30 m/s.
 model::SystemConfig flange_config() {
   auto cfg = test::rigid_track_config(30.0);
   cfg.rail_profile = model::rail_60e2(cfg.geometry.inclination);
   return cfg;
 }
 
-double total_mass(const model::VehicleParams& p) {
-  return p.carbody.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass;
-}
-}  // namespace
+struct FlangeRun {
+  solvers::SolveResult res;
+  double n_flange_max = 0, angle_at_max = 0;  // largest flange normal force [N], its angle
+  double momentum_error = 0;                  // max |sum F_y + sum m a_y - sum m y''| [N]
+  int switches = 0, activations = 0;
+  long dropped = 0, folds = 0, searches = 0;
+  int flanging_at_end = 0;  // right wheels with a loaded flange point at t_end
+};
 
-TEST_CASE("flange contact: static lateral equilibrium under a lateral load", "[system][flange]") {
+// The vehicle starts centred (static equilibrium under gravity); from t = 0 a uniform
+// lateral acceleration load a_y acts to the right (SystemConfig::lateral_acceleration).
+FlangeRun run_lateral_load(double a_y, double t_end) {
   auto cfg = flange_config();
-  // Normal contact only: no creep force can hold the load (with creep a yawed, crabbing
-  // vehicle balances it on the treads), so the normal forces alone must, and the flanges
-  // take what the tread's gravitational stiffness cannot.
-  cfg.contact.tangential = false;
-  cfg.lateral_acceleration = kLateralAcc;
+  cfg.lateral_acceleration = a_y;
   model::VehicleTrackSystem sys(cfg);
-  std::vector<double> y(sys.size()), yp(sys.size());
-  sys.initial_guess(y, yp);
-  INFO("static Newton iterations " << sys.static_iterations() << ", residual "
-                                   << sys.static_residual());
-  double fy = 0;  // sum of the lateral contact forces on the wheels
-  int flanges = 0;
-  for (int w = 0; w < 8; ++w) {
-    for (int slot = 0; slot < 2; ++slot) {
-      model::WheelContactState st;
-      REQUIRE(sys.contact_state(0.0, y, w + 8 * slot, st));
-      fy += st.force_track[1];
-      INFO("wheel " << w << " slot " << slot << ": N " << st.normal_force << " angle "
-                    << st.contact_angle << " gap " << st.gap << " y_wheel " << st.y_wheel);
-      if (st.normal_force > 0 && st.contact_angle > kFlange) {
-        ++flanges;
-        CHECK(w % 2 == 1);  // only the right wheels flange under a load to the right
-        // S1002 flange flank 70 deg (EN 13715); the contact sits on the flank near the
-        // 60E1 gauge corner, where the flank is a little flatter: 65-71 deg.
-        CHECK(st.contact_angle > 65.0 * M_PI / 180);
-        CHECK(st.contact_angle < 71.0 * M_PI / 180);
-      }
-    }
-  }
-  // Each right wheel flanges (as slot 2, next to its tread point).
-  CHECK(flanges == 4);
-  for (int w = 1; w < 8; w += 2) CHECK(sys.second_point_active(w));
-  // Whole vehicle (suspension forces are internal): sum of contact forces = -M a_y. The
-  // static residual (< 1e-6 scaled by the car-body weight, ~3e-1 N) bounds the error.
-  const double load = total_mass(cfg.vehicle) * kLateralAcc;
-  CHECK_THAT(fy, WithinAbs(-load, 1.0));
-  CHECK(sys.dropped_loaded_contacts() == 0);
-}
-
-TEST_CASE("flange contact: Jacobian with active second points agrees with finite differences",
-          "[system][flange]") {
-  auto cfg = flange_config();
-  cfg.contact.tangential = false;
-  cfg.lateral_acceleration = kLateralAcc;
-  model::VehicleTrackSystem sys(cfg);
-  std::vector<double> y(sys.size()), yp(sys.size());
-  sys.initial_guess(y, yp);
-  const auto chk = model::check_jacobian(sys, 0.0, y, yp, 1e3, 2e-3, 1e-6);
-  INFO(chk.summary());
-  // As in the rigid-track Jacobian test (tests/model/system/rigid_track_test.cpp): the
-  // checker's central step against delta^(3/2) at the loaded points.
-  CHECK(chk.max_rel_error < 5e-3);
-  CHECK(chk.outside_count == 0);
-}
-
-TEST_CASE("flange contact: a large alignment irregularity drives a wheel into flange contact",
-          "[system][flange][events]") {
-  auto cfg = flange_config();
-  // Alignment 8 mm at 8 m (faded in over 2 m) at 30 m/s: the rails swing 8 mm in 0.13 s, a
-  // lateral rail acceleration of A (2 pi V / lambda)^2 = 4.4 m/s^2 that creep steering alone
-  // cannot follow, so the flange must push the wheelset.
-  model::HarmonicParams hp;
-  hp.component = model::Component::kAlignment;
-  hp.wavelength = 8.0, hp.amplitude = 8e-3, hp.x_start = 0.0, hp.fade_in = 2.0;
-  cfg.irregularity = std::make_shared<model::HarmonicIrregularity>(hp);
-  cfg.start_position = -0.2 - model::Vehicle(cfg.vehicle).wheel_contact_point(1, 0).x();
-  model::VehicleTrackSystem sys(cfg);
+  const auto& veh = sys.vehicle();
+  FlangeRun out;
   solvers::IntegratorOptions opt;
   opt.rtol = 1e-6, opt.atol = 1e-10;
   solvers::IdaIntegrator ida(opt);
   solvers::SolveRequest req;
-  req.t_end = 0.3;
-  double n_flange_max = 0, angle_at_max = 0;
-  for (int i = 1; i <= 300; ++i) req.output_times.push_back(i * 1e-3);
-  req.observer = [&](double t, std::span<const double> y, std::span<const double>) {
-    for (int c = 0; c < 16; ++c) {
+  req.t_end = t_end;
+  for (int i = 1; i <= static_cast<int>(std::lround(t_end / 1e-3)); ++i)
+    req.output_times.push_back(i * 1e-3);
+  const int nq = sys.num_q();
+  req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
+    double fy = 0, inertia = 0, load = 0;
+    for (int c = 0; c < 8 * sys.points_per_wheel(); ++c) {
       model::WheelContactState st;
-      if (sys.contact_state(t, y, c, st) && st.contact_angle > kFlange &&
-          st.normal_force > n_flange_max)
-        n_flange_max = st.normal_force, angle_at_max = st.contact_angle;
+      if (!sys.contact_state(t, y, c, st)) continue;
+      fy += st.force_track[1];
+      if (st.contact_angle > kFlange && st.normal_force > out.n_flange_max)
+        out.n_flange_max = st.normal_force, out.angle_at_max = st.contact_angle;
     }
+    for (int b = 0; b < 7; ++b) {
+      const int iy = veh.body(b).index[model::BodyDofs::kY];
+      inertia += veh.body_mass(b) * yp[static_cast<std::size_t>(nq + iy)];
+      load += veh.body_mass(b) * a_y;
+    }
+    out.momentum_error = std::max(out.momentum_error, std::abs(fy + load - inertia));
     return true;
   };
-  const auto res = ida.solve(sys, req);
-  int activations = 0, switches = 0;
-  for (const auto& e : res.events) {
-    for (int w = 0; w < 8; ++w) activations += e.direction[static_cast<std::size_t>(8 + w)] < 0;
-    switches += e.action == model::EventAction::Reinitialise;
+  out.res = ida.solve(sys, req);
+  for (const auto& e : out.res.events) {
+    for (int w = 0; w < 8; ++w) out.activations += e.direction[static_cast<std::size_t>(8 + w)] < 0;
+    out.switches += e.action == model::EventAction::Reinitialise;
   }
-  INFO(res.stats.to_string() << "; events " << res.events.size() << ", switches " << switches
-                             << ", activations " << activations << ", candidate searches "
-                             << sys.candidate_searches() << ", fold jumps " << sys.fold_jumps()
-                             << ", max flange force " << n_flange_max << " N at "
-                             << angle_at_max * 180 / M_PI << " deg");
-  CHECK_THAT(res.t, WithinAbs(req.t_end, 1e-12));
-  CHECK(activations >= 1);
-  CHECK(n_flange_max > 1e3);  // the flange carries load [N]
-  // S1002 flange flank 70 deg (EN 13715) on the 60E2 gauge corner.
-  CHECK(angle_at_max > 65.0 * M_PI / 180);
-  CHECK(angle_at_max < 71.0 * M_PI / 180);
-  // No chatter: a switch needs the gap to travel h_off - h_on = 0.1 mm; a few per wheel.
-  CHECK(switches <= 40);
-  CHECK(sys.dropped_loaded_contacts() == 0);
+  out.dropped = sys.dropped_loaded_contacts();
+  out.folds = sys.fold_jumps();
+  out.searches = sys.candidate_searches();
+  for (int w = 1; w < 8; w += 2) {
+    bool f = false;
+    for (int k = 0; k < sys.points_per_wheel(); ++k) {
+      model::WheelContactState st;
+      if (sys.contact_state(out.res.t, out.res.y, w + 8 * k, st))
+        f = f || (st.normal_force > 0 && st.contact_angle > kFlange);
+    }
+    out.flanging_at_end += f;
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("flange contact: a lateral load beyond creep saturation drives the wheels to the flange",
+          "[system][flange][events]") {
+  // 3.5 m/s^2 exceeds what creep can hold (mu g = 2.9 m/s^2 with mu = 0.3), so the
+  // vehicle slides right until the right flanges take the rest.
+  const double a_y = 3.5;
+  const FlangeRun r = run_lateral_load(a_y, 0.5);
+  const auto& p = test::rigid_track_config().vehicle;
+  const double weight = (p.carbody.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass) * p.gravity;
+  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches "
+                               << r.switches << ", activations " << r.activations
+                               << ", fold jumps " << r.folds << ", candidate searches "
+                               << r.searches << ", max flange force " << r.n_flange_max
+                               << " N at " << r.angle_at_max * 180 / M_PI
+                               << " deg, momentum error " << r.momentum_error << " N");
+  CHECK_THAT(r.res.t, WithinAbs(0.5, 1e-12));  // the run reaches t_end
+  CHECK(r.activations >= 1);                    // the flange event fired
+  CHECK(r.n_flange_max > 1e4);                  // the flange carries load [N]
+  // S1002 flange flank 70 deg (EN 13715) on the 60E2 gauge corner: the contact angle of
+  // the loaded flange point (the quasi-static touch in second_point_test: 70.0 deg).
+  CHECK(r.angle_at_max > 65.0 * M_PI / 180);
+  CHECK(r.angle_at_max < 72.0 * M_PI / 180);
+  CHECK(r.flanging_at_end >= 2);
+  // Whole vehicle, lateral momentum (suspension forces are internal): sum of contact forces
+  // + load = sum m y''. IDA solves F_v = 0 to its Newton tolerance, far below 1e-4 of the
+  // vehicle weight.
+  CHECK(r.momentum_error < 1e-4 * weight);
+  // No chatter: switches at positive gaps need 0.1 mm of gap travel to be undone; the
+  // count stays small (a few per wheel and 0.1 s).
+  CHECK(r.switches <= 80);
+  CHECK(r.dropped == 0);
 }

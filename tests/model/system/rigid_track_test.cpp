@@ -81,15 +81,21 @@ TEST_CASE("Jacobian agrees with finite differences at a perturbed state", "[syst
     model::WheelContactState st;
     REQUIRE(sys.contact_state(0.0, y, c, st));
     REQUIRE(st.gap < -3e-5);  // penetration scale assumed by the tolerance below
-    REQUIRE(sys.contact_state(0.0, y, c + 8, st));
-    REQUIRE((st.gap > 0 || st.gap < -3e-5));  // second point: off, or loaded likewise
+  }
+  for (int c = 8; c < 8 * sys.points_per_wheel(); ++c) {
+    model::WheelContactState st;
+    REQUIRE(sys.contact_state(0.0, y, c, st));
+    REQUIRE((st.gap > 0 || st.gap < -2e-5));  // extra points: off, or loaded likewise
   }
   const auto chk = model::check_jacobian(sys, 0.0, y, yp, 1e3, 2e-3, 1e-6);
   INFO(chk.summary());
-  // The checker's central step h = 6e-6 m meets N ~ delta^(3/2): its truncation error is
-  // (h/delta)^2/24 <= 1.7e-3 for delta >= 3e-5 m; along the contact parameters the same step
-  // meets the gap's second-order dependence at fixed q (measured worst 2.2e-3, on dF_z/ds_r);
-  // the model's forward step (1e-8) adds ~1e-4. Hence 5e-3.
-  CHECK(chk.max_rel_error < 5e-3);
   CHECK(chk.outside_count == 0);
+  // Accuracy against a central difference with h = 1e-7 (m, rad, m/s): truncation
+  // (h/delta)^2/24 ~ 1e-6 for delta >= 2e-5 m; round-off ~1e-16 |F| / h ~ 1e-4 N on entries
+  // of 1e5..1e9; the model's own forward step (1e-8) leaves ~1e-4 relative. Hence 1e-3.
+  // (The extra points of S1002/60E1 sit on the rail's R80/R13 joint, where the checker's
+  // 6e-6 m step sees the curvature change: 0.19 on d F_z / d s_r there.)
+  const double err = test::jacobian_error(sys, 0.0, y, yp, 1e3, 1e-7);
+  INFO("max relative error (central FD, h = 1e-7) " << err);
+  CHECK(err < 1e-3);
 }

@@ -1,9 +1,14 @@
 #pragma once
 // Small configurations of the coupled model for the tests.
+#include <algorithm>
+#include <cmath>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "io/vehicle_file.hpp"
 #include "model/profiles/standard_profiles.hpp"
+#include "model/dae/dae_system.hpp"
 #include "model/system/system_config.hpp"
 
 namespace railflex::test {
@@ -19,6 +24,36 @@ inline model::SystemConfig rigid_track_config(double speed = 83.333) {
   c.speed = speed;
   c.name = "test";
   return c;
+}
+
+// Largest relative error of the model's J = dF/dy + cj dF/dy' (on its pattern) against a
+// central difference with step h (entry error over the largest FD entry of its column).
+// check_jacobian's own step (~6e-6 m) is too coarse where a contact point sits on a profile
+// section joint (curvature changes over ~0.1 mm), so the contact tests use a small h here.
+inline double jacobian_error(model::DaeSystem& sys, double t, std::vector<double> y,
+                             std::vector<double> yp, double cj, double h) {
+  const std::size_t n = sys.size();
+  const auto& pat = sys.jacobian_pattern();
+  std::vector<double> vals(static_cast<std::size_t>(pat.nnz())), rp(n), rm(n);
+  sys.jacobian(t, y, yp, cj, vals);
+  double worst = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double hj = h * std::max(1.0, std::abs(y[j])), y0 = y[j], yp0 = yp[j];
+    y[j] = y0 + hj, yp[j] = yp0 + cj * hj;
+    sys.residual(t, y, yp, rp);
+    y[j] = y0 - hj, yp[j] = yp0 - cj * hj;
+    sys.residual(t, y, yp, rm);
+    y[j] = y0, yp[j] = yp0;
+    double scale = 0;
+    for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::abs(rp[i] - rm[i]) / (2 * hj));
+    if (scale == 0) continue;
+    for (auto p = pat.col_ptr()[j]; p < pat.col_ptr()[j + 1]; ++p) {
+      const auto i = static_cast<std::size_t>(pat.row_idx()[static_cast<std::size_t>(p)]);
+      const double fd = (rp[i] - rm[i]) / (2 * hj);
+      worst = std::max(worst, std::abs(vals[static_cast<std::size_t>(p)] - fd) / scale);
+    }
+  }
+  return worst;
 }
 
 }  // namespace railflex::test
