@@ -917,12 +917,6 @@ EventAction VehicleTrackSystem::handle_event(double t, std::span<double> y, std:
   bool relevant = false;
   for (std::size_t i = kContacts; i < direction.size(); ++i) relevant |= direction[i] != 0;
   if (!relevant) return EventAction::Continue;
-  if (std::getenv("RAILFLEX_DEBUG_EVENTS")) {  // DEBUG
-    std::fprintf(stderr, "event t %.6f:", t);
-    for (std::size_t i = 0; i < direction.size(); ++i)
-      if (direction[i]) std::fprintf(stderr, " r%zu.w%zu%+d", i / 8, i % 8, direction[i]);
-    std::fprintf(stderr, "\n");
-  }
   return impl_->classify_points(t, y, direction.data()) ? EventAction::Reinitialise
                                                         : EventAction::Continue;
 }

@@ -181,3 +181,43 @@ TEST_CASE("second point: the S1002 flange candidate closes up and touches at 6.2
   // Warm tracking does the work between searches: refreshed only every ~0.25 mm of motion.
   CHECK(searches < static_cast<long>(pts.size()) / 2);
 }
+
+TEST_CASE("second point: on 60E1 the S1002 flange-root point folds away near 6.26 mm",
+          "[contact][second_point]") {
+  // S1002 on 60E1 1:40 reaches the flange differently: the flange-root point slides up the
+  // root while the root's concave curvature grows past the R13 gauge corner's, so k_w + k_r
+  // falls to 0 (a fold: the minimum merges with a maximum) and the contact jumps to the
+  // flange (docs/contact-geometry.md: jump at 6.25 mm). The coupled model's fold root
+  // watches exactly this k_w + k_r.
+  const WheelProfile wheel = s1002_wheel();
+  const RailProfile rail = rail_60e1(0.025);
+  const WheelsetGeometry ws = make_wheelset_geometry(wheel, rail, TrackGeometry{});
+  const QuasiStaticState q0 = solve_quasi_static(ws, 6.0e-3, 0.0);
+  WheelsetPose pose = q0.pose;
+  std::array<ContactParams, 2> s{q0.left.points[0].s, q0.right.points[0].s};
+  double kappa_prev = 1e9, y_fold = 0;
+  const double dy = 0.002e-3;
+  for (int i = 0; i <= 250; ++i) {
+    pose.y = 6.0e-3 + i * dy;
+    if (!touch(ws, pose, s)) {
+      y_fold = pose.y;
+      break;
+    }
+    const ContactPoint p = evaluate_contact(ws.right, pose_vector(pose, RailPose{}), RailPose{}, s[1]);
+    // Approaching the fold the relative curvature falls monotonically.
+    const double kappa = p.wheel_curvature_transverse + p.rail_curvature_transverse;
+    CHECK(kappa < kappa_prev);
+    CHECK(kappa > 0);  // still a minimum while Newton follows it
+    kappa_prev = kappa;
+  }
+  INFO("fold at y = " << y_fold * 1e3 << " mm, last k_w + k_r = " << kappa_prev << " 1/m");
+  // docs/contact-geometry.md: contact jump to the flange at 6.25-6.3 mm (0.1 mm rows).
+  CHECK(y_fold > 6.25e-3);
+  CHECK(y_fold < 6.30e-3);
+  // Newton loses the point only close to k_w + k_r = 0: below a seventh of the 7.4 1/m it has
+  // at 6.2 mm (measured 0.74 1/m at 6.258 mm, 2 um before the fold).
+  CHECK(kappa_prev < 1.0);
+  // Beyond the fold the quasi-static contact is on the flange (independent global solve).
+  const QuasiStaticState after = solve_quasi_static(ws, 6.3e-3, 0.0);
+  CHECK(after.right.points[0].contact_angle > kFlangeAngle);
+}
