@@ -11,10 +11,16 @@ bool is_separate(const ContactPoint& p, std::span<const double> exclude_sw, doub
   return true;
 }
 
+double conformity(const ContactPoint& p) {
+  const double kw = p.wheel_curvature_transverse, kr = p.rail_curvature_transverse;
+  const double scale = std::abs(kw) + std::abs(kr);
+  return scale > 0 ? (kw + kr) / scale : 1.0;
+}
+
 // Osculating circles of the two profile sections at the point: a minimum of the distance
 // when k_w + k_r > 0 (convex on convex, or convex rail inside a wider concave wheel).
-bool is_gap_minimum(const ContactPoint& p, double min_curvature) {
-  return p.wheel_curvature_transverse + p.rail_curvature_transverse > min_curvature;
+bool is_gap_minimum(const ContactPoint& p, double min_conformity) {
+  return conformity(p) > min_conformity;
 }
 
 namespace {
@@ -33,8 +39,7 @@ int find_candidates(const WheelRailPair& pair, const PoseVector& q, const RailPo
   int n = 0;
   for (int i = 0; i < set.count; ++i) {
     const ContactPoint& p = set.points[static_cast<std::size_t>(i)];
-    if (is_separate(p, exclude_sw, options.separation) &&
-        is_gap_minimum(p, options.min_curvature))
+    if (is_separate(p, exclude_sw, options.separation) && is_gap_minimum(p, options.min_conformity))
       out[static_cast<std::size_t>(n++)] = p;
   }
   return n;  // already sorted by gap
@@ -46,7 +51,7 @@ bool track_point(const WheelRailPair& pair, const PoseVector& q, const RailPose&
   ContactParams st = s;
   if (!solve_contact_point(pair, q, rates, st).converged || !inside(pair, st)) return false;
   const ContactPoint p = evaluate_contact(pair, q, rates, st);
-  if (!std::isfinite(p.gap) || !is_gap_minimum(p, options.min_curvature) ||
+  if (!std::isfinite(p.gap) || !is_gap_minimum(p, options.min_conformity) ||
       !is_separate(p, exclude_sw, options.separation))
     return false;
   s = st;
@@ -90,7 +95,8 @@ double SecondPointTracker::update(const WheelRailPair& pair, const PoseVector& q
   if (count_ == 0) return options.gap_cap;
   int ib = 0;
   for (int i = 1; i < count_; ++i)
-    if (points_[static_cast<std::size_t>(i)].gap < points_[static_cast<std::size_t>(ib)].gap) ib = i;
+    if (points_[static_cast<std::size_t>(i)].gap < points_[static_cast<std::size_t>(ib)].gap)
+      ib = i;
   if (best) *best = points_[static_cast<std::size_t>(ib)];
   return std::min(points_[static_cast<std::size_t>(ib)].gap, options.gap_cap);
 }

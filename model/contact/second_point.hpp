@@ -9,7 +9,9 @@
 // A solution of g = 0 is a stationary point of the distance; it is a local minimum when
 // the relative transverse curvature k_w + k_r > 0 (osculating circles of the two profile
 // sections: external contact of convex sections, or a convex rail section inside a wider
-// concave wheel section, e.g. a flange root). Allocation-free.
+// concave wheel section, e.g. a flange root). Its conformity ratio
+// c = (k_w + k_r) / (|k_w| + |k_r|) in (0, 1] measures how far it is from a fold (c = 0,
+// where the minimum merges with a maximum and dg/ds is singular). Allocation-free.
 
 #include <array>
 #include <span>
@@ -19,9 +21,9 @@
 namespace railflex::model {
 
 struct SecondPointOptions {
-  SearchOptions search;          // grid of the global search
-  double separation = 1.0e-3;    // a candidate lies this far from every excluded point (|Δs_w|) [m]
-  double min_curvature = 1e-3;   // k_w + k_r must exceed this to count as a minimum [1/m]
+  SearchOptions search;        // grid of the global search
+  double separation = 1.0e-3;  // a candidate lies this far from every excluded point (|Δs_w|) [m]
+  double min_conformity = 1e-3;  // (k_w + k_r) / (|k_w| + |k_r|) must exceed this [-]
   // The global search is redone when the wheel moved relative to its rail since the last
   // search by more than refresh_distance (lateral or vertical) or refresh_angle (roll or
   // yaw). Between searches a minimum's gap changes by at most about that motion, so a
@@ -34,8 +36,10 @@ struct SecondPointOptions {
 // True if p lies at least `separation` (on the wheel) from every s_w in `exclude`.
 bool is_separate(const ContactPoint& p, std::span<const double> exclude_sw, double separation);
 
-// True if p is a local minimum of the gap: k_w + k_r > min_curvature.
-bool is_gap_minimum(const ContactPoint& p, double min_curvature);
+// (k_w + k_r) / (|k_w| + |k_r|) of p (1 if both curvatures vanish).
+double conformity(const ContactPoint& p);
+// True if p is a local minimum of the gap clear of a fold: conformity(p) > min_conformity.
+bool is_gap_minimum(const ContactPoint& p, double min_conformity);
 
 // Global search: every converged local minimum away from `exclude_sw`, smallest gap first.
 // Returns their number (<= kMaxContacts).

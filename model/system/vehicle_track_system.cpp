@@ -77,8 +77,7 @@ void validate(const SystemConfig& c) {
                        " m does not match the tape circle at " + std::to_string(ty) + " m");
   }
   if (c.contact.friction < 0) throw InputError("contact.friction must be >= 0");
-  if (!(c.contact.second_point_gap > 0))
-    throw InputError("contact.second_point_gap must be > 0 m");
+  if (!(c.contact.second_point_gap > 0)) throw InputError("contact.second_point_gap must be > 0 m");
 }
 
 struct VehicleTrackSystem::Impl {
@@ -124,10 +123,10 @@ struct VehicleTrackSystem::Impl {
   SecondPointOptions sp_opt;
   double h_on = 1e-4, h_off = 2e-4;  // activation / deactivation gaps of points >= 1 [m]
   double d_merge = 0.5e-3;           // points closer than this on the wheel merge [m]
-  // Folds: a point whose k_w + k_r falls below k_fold is about to vanish (its minimum merges
-  // with a maximum); candidates need k_w + k_r > k_cand (hysteresis); below k_watch the
-  // candidates are searched at every evaluation [1/m].
-  double k_fold = 0.05, k_cand = 0.1, k_watch = 0.3;
+  // Folds: a point whose conformity ratio (k_w + k_r) / (|k_w| + |k_r|) falls below k_fold
+  // is about to vanish (its minimum merges with a maximum); candidates need k_cand
+  // (hysteresis); below k_watch the candidates are searched at every evaluation [-].
+  double k_fold = 0.02, k_cand = 0.04, k_watch = 0.06;
   long fold_jumps = 0;      // first points moved to another point at a fold
   long dropped_loaded = 0;  // loaded points given up for a closer extra point (overflow)
 
@@ -154,10 +153,16 @@ struct VehicleTrackSystem::Impl {
         double* gs = g.data() + 8 * k + 4 * side;
         const SlotState& sl = slots[static_cast<std::size_t>(w)][static_cast<std::size_t>(k)];
         if (k == 0 || sl.active) {
-          if (!eval_contact(t, y, c, f.data(), gs, nullptr)) return false;
+          WheelContactState st;
+          if (!eval_contact(t, y, c, f.data(), gs, &st)) return false;
+          // Outside the model's domain: a point this close to its fold (the Hertz stiffness
+          // grows without bound as k_w + k_r -> 0). The step is retried shorter, so that
+          // the fold root (at k_fold) is located first and the point switched.
+          if (st.conformity < 0.25 * k_fold) return false;
         } else {
           // Frozen point: s - s_frozen = 0 (keeps the unknowns and the pattern fixed).
-          for (int i = 0; i < 4; ++i) gs[i] = y[static_cast<std::size_t>(s0 + 4 * c + i)] - sl.frozen(i);
+          for (int i = 0; i < 4; ++i)
+            gs[i] = y[static_cast<std::size_t>(s0 + 4 * c + i)] - sl.frozen(i);
         }
       }
     return true;
@@ -165,7 +170,7 @@ struct VehicleTrackSystem::Impl {
   // Gaps and curvatures of wheel w's points and its best candidate; false if a point fails.
   struct WheelGaps {
     std::array<bool, kPoints> on{};
-    std::array<double, kPoints> gap{}, kappa{};  // gap [m], k_w + k_r [1/m]
+    std::array<double, kPoints> gap{}, kappa{};  // gap [m], conformity ratio [-]
     std::array<ContactParams, kPoints> s{};
     double c = 1;  // candidate gap (capped)
     bool has_candidate = false;
@@ -292,6 +297,7 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     out->y_wheel = cp.y_wheel, out->y_rail = cp.y_rail;
     out->contact_angle = cp.contact_angle;
     out->relative_curvature = cp.wheel_curvature_transverse + cp.rail_curvature_transverse;
+    out->conformity = conformity(cp);
   }
   if (f) {
     // Generalised forces by virtual work: rigid DOFs Q = [F; (p - c_rigid) x F + M]
@@ -333,7 +339,7 @@ void VehicleTrackSystem::Impl::build() {
   s0 = 2 * nq;
   n = s0 + 4 * kSlots;
   h_on = cfg.contact.second_point_gap, h_off = 2 * h_on;
-  sp_opt.min_curvature = k_cand;
+  sp_opt.min_conformity = k_cand;
   for (int j = 0; j < nm; ++j) {
     const auto& mode =
         cfg.wheelset.modal->modes[static_cast<std::size_t>(mode_ids[static_cast<std::size_t>(j)])];
@@ -502,7 +508,8 @@ void VehicleTrackSystem::Impl::solve_static() {
     // Points >= 1 start frozen at the same values (classify_points activates them).
     for (int k = 0; k < kPoints; ++k) {
       for (int i = 0; i < 4; ++i)
-        y_static[static_cast<std::size_t>(s0 + 4 * (cidx + kContacts * k) + i)] = set.points[0].s(i);
+        y_static[static_cast<std::size_t>(s0 + 4 * (cidx + kContacts * k) + i)] =
+            set.points[0].s(i);
       slots[static_cast<std::size_t>(cidx)][static_cast<std::size_t>(k)] =
           SlotState{k == 0, set.points[0].s};
     }
@@ -618,8 +625,8 @@ bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, i
     if (!eval_contact(t, y, w + kContacts * k, nullptr, nullptr, &st, k == 0 ? &pv : nullptr,
                       k == 0 ? &rail : nullptr))
       return false;
-    out.gap[ik] = st.gap, out.kappa[ik] = st.relative_curvature;
-    kmin = std::min(kmin, st.relative_curvature);
+    out.gap[ik] = st.gap, out.kappa[ik] = st.conformity;
+    kmin = std::min(kmin, st.conformity);
     for (int j = 0; j < nex; ++j)
       out.sep = std::min(out.sep, std::abs(ex[static_cast<std::size_t>(j)] - out.s[ik][0]));
     ex[static_cast<std::size_t>(nex++)] = out.s[ik][0];
@@ -638,7 +645,7 @@ bool VehicleTrackSystem::Impl::wheel_gaps(double t, std::span<const double> y, i
 // Active-set rules of the extra points (docs/coupled-model.md, "Contact events"), applied at
 // an event (dir = root directions) or in the static solve (dir = null), first match wins,
 // repeated until none applies:
-//   1. a point folds (k_w + k_r < k_fold): an extra point goes off; point 0 takes the active
+//   1. a point folds (conformity < k_fold): an extra point goes off; point 0 takes the active
 //      extra point with the smallest gap (which goes off), or else jumps to the candidate;
 //   2. an extra point's gap > h_off                     -> it goes off (frozen);
 //   3. point 0's gap > h_off with extra points on       -> it takes the one with the smallest
@@ -683,17 +690,34 @@ bool VehicleTrackSystem::Impl::classify_points(double t, std::span<double> y, co
       for (int k = kPoints - 1; k >= 1; --k)
         if (!wg.on[static_cast<std::size_t>(k)]) free_k = k;
       bool changed = false;
-      // 1. folds.
+      // 1. folds. At an event every point within 1.5 k_fold of its fold is switched too: a
+      // symmetric twin (e.g. the other wheelset's wheel) crosses a moment later, and its
+      // conformity falls so fast there that the step would fail before its root is seen.
+      const double kf = dir ? 1.5 * k_fold : k_fold;
       for (int k = kPoints - 1; k >= 1 && !changed; --k)
         if (wg.on[static_cast<std::size_t>(k)] &&
-            wg.kappa[static_cast<std::size_t>(k)] < k_fold + slack(kPoints + 3 + k))
+            wg.kappa[static_cast<std::size_t>(k)] < kf + slack(kPoints + 3 + k))
           off(k), changed = true;
-      if (!changed && wg.kappa[0] < k_fold + slack(kPoints + 3)) {
+      if (!changed && wg.kappa[0] < kf + slack(kPoints + 3)) {
         const int b = best_extra();
         if (b > 0) {
           into_first(b), changed = true;
         } else if (wg.has_candidate) {
           set_s(w, wg.cand.s), changed = true;
+        } else {
+          // No candidate: the minimum that takes over is being born right now, with a
+          // conformity still below k_cand. Search for any minimum inside the model's domain.
+          SecondPointOptions o = sp_opt;
+          o.min_conformity = 0.3 * k_fold;
+          WheelContactState st;
+          PoseVector pv;
+          RailPose rail;
+          std::array<ContactPoint, kMaxContacts> found;
+          const double ex[1] = {wg.s[0][0]};
+          if (eval_contact(t, y, w, nullptr, nullptr, &st, &pv, &rail) &&
+              find_candidates(geom.pair(w % 2 ? Side::right : Side::left), pv, rail, ex, o, found) >
+                  0)
+            set_s(w, found[0].s), changed = true;
         }
         if (changed) ++fold_jumps;
       }
@@ -762,8 +786,8 @@ void VehicleTrackSystem::Impl::classify_initial(std::span<double> y) {
       ContactPoint p;
       if (ok &&
           track_point(geom.pair(w % 2 ? Side::right : Side::left), pv, rail,
-                      std::span<const double>(ex.data(), static_cast<std::size_t>(nex)), sp_opt,
-                      sk, &p) &&
+                      std::span<const double>(ex.data(), static_cast<std::size_t>(nex)), sp_opt, sk,
+                      &p) &&
           p.gap <= h_off) {
         for (int i = 0; i < 4; ++i) y[b + static_cast<std::size_t>(i)] = sk(i);
         sl[static_cast<std::size_t>(k)].active = true;
@@ -886,7 +910,7 @@ std::size_t VehicleTrackSystem::num_roots() const { return kRootsPerWheel * kCon
 //   r = 1 + k:    extra point k (1..K-1) on: its gap - h_off (rising: off); off: 1;
 //   r = K + 1:    an extra point on: gap of point 0 - h_off (rising: point 0 lifted); else 1;
 //   r = K + 2:    two points on: their smallest distance on the wheel - d_merge; else 1;
-//   r = K + 3 + k: point k on: k_w + k_r - k_fold [1/m] (falling: it folds away); off: 1.
+//   r = K + 3 + k: point k on: conformity - k_fold [-] (falling: it folds away); off: 1.
 bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<const double>,
                                std::span<double> g) {
   const Impl& s = *impl_;
@@ -905,8 +929,9 @@ bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<co
     at(kPoints + 1) = any_extra ? wg.gap[0] - s.h_off : 1.0;
     at(kPoints + 2) = wg.n_on >= 2 ? wg.sep - s.d_merge : 1.0;
     for (int k = 0; k < kPoints; ++k)
-      at(kPoints + 3 + k) =
-          wg.on[static_cast<std::size_t>(k)] ? wg.kappa[static_cast<std::size_t>(k)] - s.k_fold : 1.0;
+      at(kPoints + 3 + k) = wg.on[static_cast<std::size_t>(k)]
+                                ? wg.kappa[static_cast<std::size_t>(k)] - s.k_fold
+                                : 1.0;
   }
   return true;
 }
@@ -939,8 +964,10 @@ long VehicleTrackSystem::candidate_searches() const {
 bool VehicleTrackSystem::contact_state(double t, std::span<const double> y, int c,
                                        WheelContactState& out) const {
   if (c < 0 || c >= kSlots) return false;
-  if (c >= kContacts && !impl_->slots[static_cast<std::size_t>(c % kContacts)]
-                                    [static_cast<std::size_t>(c / kContacts)].active) {
+  if (c >= kContacts &&
+      !impl_
+           ->slots[static_cast<std::size_t>(c % kContacts)][static_cast<std::size_t>(c / kContacts)]
+           .active) {
     out = WheelContactState{};
     out.gap = 1.0;  // frozen slot: no contact
     return true;
@@ -1031,7 +1058,8 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
     double n_sum = 0, lat = 0, vert = 0, fx = 0, fy = 0, n_main = -1;
     WheelContactState main;
     for (int k = 0; k < kPoints; ++k) {
-      if (k > 0 && !s.slots[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)].active) continue;
+      if (k > 0 && !s.slots[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)].active)
+        continue;
       WheelContactState st;
       T.ok = T.ok && s.eval_contact(t, y, c + kContacts * k, nullptr, nullptr, &st);
       // Forces of the wheel ON THE RAIL in the track frame: minus the force on the wheel.
@@ -1045,8 +1073,17 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
     const double nan = std::nan("");
     const double field = c % 2 ? 1.0 : -1.0;  // field side: +y right wheel, -y left
     // Creepages and positions: of the point with the largest normal force.
-    const double vals[] = {n_sum, lat, vert, fx, fy, main.xi, main.eta, main.phi,
-                           main.y_wheel, main.y_rail, vert > 0 ? field * lat / vert : 0.0};
+    const double vals[] = {n_sum,
+                           lat,
+                           vert,
+                           fx,
+                           fy,
+                           main.xi,
+                           main.eta,
+                           main.phi,
+                           main.y_wheel,
+                           main.y_rail,
+                           vert > 0 ? field * lat / vert : 0.0};
     for (double x : vals) out[o++] = T.ok ? x : nan;
   }
   Eigen::Map<const Eigen::VectorXd> acc(yp.data() + s.nq, s.nq);

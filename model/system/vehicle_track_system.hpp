@@ -35,6 +35,8 @@ struct WheelContactState {
   double c_hertz = 0;                               // normal stiffness C_H [N/m^1.5]
   // k_w + k_r, transverse [1/m]: > 0 at a regular point, -> 0 where the point folds away.
   double relative_curvature = 0;
+  // (k_w + k_r) / (|k_w| + |k_r|) [-]: 1 for a point on a straight rail, -> 0 at a fold.
+  double conformity = 1;
 };
 
 class VehicleTrackSystem final : public DaeSystem {
@@ -80,7 +82,7 @@ class VehicleTrackSystem final : public DaeSystem {
   int num_q() const;             // vehicle DOFs + modal coordinates
   int num_vehicle_dofs() const;  // first num_vehicle_dofs() entries of q
   int num_modes_per_wheelset() const;
-  int num_contacts() const;                       // 8 (one per wheel, w1l, w1r, ..., w4r)
+  int num_contacts() const;  // 8 (one per wheel, w1l, w1r, ..., w4r)
   // Contact points per wheel (3): point k of wheel w is contact slot w + 8 k of
   // contact_state(); point 0 is always active, the others when the events made them so.
   int points_per_wheel() const;

@@ -3,13 +3,14 @@
 // candidate of the right wheel must close up monotonically and touch where the
 // quasi-static global solution (solve_quasi_static) first has flange contact.
 
+#include "model/contact/second_point.hpp"
+
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
 #include "model/contact/geometry_wheelset.hpp"
-#include "model/contact/second_point.hpp"
 #include "model/profiles/standard_profiles.hpp"
 
 using namespace railflex::model;
@@ -56,9 +57,9 @@ struct SweepPoint {
   double y = 0;
   WheelsetPose pose;
   std::array<ContactParams, 2> s;
-  bool flange = false;         // a flange candidate exists on the right wheel
-  ContactPoint flange_point;   // its point (tracked)
-  double fresh_gap = 0;        // the same candidate from a fresh global search
+  bool flange = false;        // a flange candidate exists on the right wheel
+  ContactPoint flange_point;  // its point (tracked)
+  double fresh_gap = 0;       // the same candidate from a fresh global search
 };
 
 // y = 0 .. y_to in steps dy; the touching point of each wheel switches to a candidate when
@@ -107,12 +108,13 @@ std::vector<SweepPoint> sweep(double y_to, double dy, long* searches, int* folds
     sp.y = pose.y, sp.pose = pose, sp.s = s;
     const auto& tr = trackers[1];
     for (int c = 0; c < tr.count(); ++c)
-      if (tr.candidate(c).contact_angle > kFlangeAngle) sp.flange = true, sp.flange_point = tr.candidate(c);
+      if (tr.candidate(c).contact_angle > kFlangeAngle)
+        sp.flange = true, sp.flange_point = tr.candidate(c);
     if (sp.flange) {
       std::array<ContactPoint, kMaxContacts> fresh;
       const double ex[1] = {s[1][0]};
-      const int nf = find_candidates(g.ws.right, pose_vector(pose, RailPose{}), RailPose{}, ex,
-                                     opt, fresh);
+      const int nf =
+          find_candidates(g.ws.right, pose_vector(pose, RailPose{}), RailPose{}, ex, opt, fresh);
       sp.fresh_gap = 1.0;
       for (int c = 0; c < nf; ++c)
         if (fresh[static_cast<std::size_t>(c)].contact_angle > kFlangeAngle)
@@ -138,8 +140,8 @@ TEST_CASE("second point: the S1002 flange candidate closes up and touches at 6.2
     if (pts[i].flange && first == pts.size()) first = i;
   REQUIRE(first < pts.size());
   INFO("flange candidate from y = " << pts[first].y * 1e3 << " mm; " << searches
-                                    << " global searches for " << pts.size() << " poses; "
-                                    << folds << " tread folds");
+                                    << " global searches for " << pts.size() << " poses; " << folds
+                                    << " tread folds");
   double y_cross = 0;
   for (std::size_t i = first; i < pts.size(); ++i) {
     if (y_cross > 0 && pts[i].y > y_cross + 0.5e-3) break;  // well into flange contact
@@ -156,8 +158,7 @@ TEST_CASE("second point: the S1002 flange candidate closes up and touches at 6.2
         // Flange contact angle at touch: S1002 flange flank 70 deg (EN 13715) on the 60E1
         // gauge corner (R13) of a 1:40 rail; the contact lies on the flank's lower curved
         // part, so allow 65-71 deg.
-        INFO("flange contact angle " << pts[i].flange_point.contact_angle * 180 / M_PI
-                                     << " deg");
+        INFO("flange contact angle " << pts[i].flange_point.contact_angle * 180 / M_PI << " deg");
         CHECK(pts[i].flange_point.contact_angle > 65.0 * M_PI / 180);
         CHECK(pts[i].flange_point.contact_angle < 71.0 * M_PI / 180);
       }
@@ -203,7 +204,8 @@ TEST_CASE("second point: on 60E1 the S1002 flange-root point folds away near 6.2
       y_fold = pose.y;
       break;
     }
-    const ContactPoint p = evaluate_contact(ws.right, pose_vector(pose, RailPose{}), RailPose{}, s[1]);
+    const ContactPoint p =
+        evaluate_contact(ws.right, pose_vector(pose, RailPose{}), RailPose{}, s[1]);
     // Approaching the fold the relative curvature falls monotonically.
     const double kappa = p.wheel_curvature_transverse + p.rail_curvature_transverse;
     CHECK(kappa < kappa_prev);

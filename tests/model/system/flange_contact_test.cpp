@@ -42,8 +42,8 @@ struct FlangeRun {
 
 // The vehicle starts centred (static equilibrium under gravity); from t = 0 a uniform
 // lateral acceleration load a_y acts to the right (SystemConfig::lateral_acceleration).
-FlangeRun run_lateral_load(double a_y, double t_end) {
-  auto cfg = flange_config();
+FlangeRun run_lateral_load(double a_y, double t_end, bool rail_60e1 = false) {
+  auto cfg = rail_60e1 ? test::rigid_track_config(30.0) : flange_config();
   cfg.lateral_acceleration = a_y;
   model::VehicleTrackSystem sys(cfg);
   const auto& veh = sys.vehicle();
@@ -102,15 +102,14 @@ TEST_CASE("flange contact: a lateral load beyond creep saturation drives the whe
   const FlangeRun r = run_lateral_load(a_y, 0.5);
   const auto& p = test::rigid_track_config().vehicle;
   const double weight = (p.carbody.mass + 2 * p.bogie.mass + 4 * p.wheelset.mass) * p.gravity;
-  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches "
-                               << r.switches << ", activations " << r.activations
-                               << ", fold jumps " << r.folds << ", candidate searches "
-                               << r.searches << ", max flange force " << r.n_flange_max
-                               << " N at " << r.angle_at_max * 180 / M_PI
+  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches " << r.switches
+                               << ", activations " << r.activations << ", fold jumps " << r.folds
+                               << ", candidate searches " << r.searches << ", max flange force "
+                               << r.n_flange_max << " N at " << r.angle_at_max * 180 / M_PI
                                << " deg, momentum error " << r.momentum_error << " N");
   CHECK_THAT(r.res.t, WithinAbs(0.5, 1e-12));  // the run reaches t_end
-  CHECK(r.activations >= 1);                    // the flange event fired
-  CHECK(r.n_flange_max > 1e4);                  // the flange carries load [N]
+  CHECK(r.activations >= 1);                   // the flange event fired
+  CHECK(r.n_flange_max > 1e4);                 // the flange carries load [N]
   // S1002 flange flank 70 deg (EN 13715) on the 60E2 gauge corner: the contact angle of
   // the loaded flange point (the quasi-static touch in second_point_test: 70.0 deg).
   CHECK(r.angle_at_max > 65.0 * M_PI / 180);
@@ -124,4 +123,21 @@ TEST_CASE("flange contact: a lateral load beyond creep saturation drives the whe
   // count stays small (a few per wheel and 0.1 s).
   CHECK(r.switches <= 80);
   CHECK(r.dropped == 0);
+}
+
+TEST_CASE("flange contact: on 60E1 the conformal tread and flange-root folds are switched",
+          "[system][flange][events]") {
+  // S1002 on 60E1 is two-point on the tread when centred and its points fold away
+  // (k_w + k_r -> 0) as the wheelset shifts (tests/model/contact/second_point_test.cpp);
+  // the fold roots hand the load to the neighbouring point before Newton loses it.
+  const FlangeRun r = run_lateral_load(3.5, 0.5, true);
+  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches "
+                               << r.switches << ", fold jumps " << r.folds
+                               << ", candidate searches " << r.searches << ", momentum error "
+                               << r.momentum_error << " N");
+  CHECK_THAT(r.res.t, WithinAbs(0.5, 1e-12));
+  CHECK(r.folds >= 1);
+  CHECK(r.switches <= 80);  // as above
+  CHECK(r.dropped == 0);
+  CHECK(r.momentum_error < 1e-4 * 4.4e5);  // 1e-4 of the vehicle weight (~4.4e5 N)
 }

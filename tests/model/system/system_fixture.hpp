@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "io/vehicle_file.hpp"
-#include "model/profiles/standard_profiles.hpp"
 #include "model/dae/dae_system.hpp"
+#include "model/profiles/standard_profiles.hpp"
 #include "model/system/system_config.hpp"
 
 namespace railflex::test {
