@@ -127,6 +127,13 @@ struct VehicleTrackSystem::Impl {
   // is about to vanish (its minimum merges with a maximum); candidates need k_cand
   // (hysteresis); below k_watch the candidates are searched at every evaluation [-].
   double k_fold = 0.02, k_cand = 0.04, k_watch = 0.06;
+  // Unloaded points need more margin: an extra point with a positive gap is released at
+  // k_release (no force changes), and an unloaded candidate is activated only above k_act
+  // (a penetrating one above k_cand), so that a point whose conformity drops abruptly (a
+  // rail section joint) is off before the step meets the fold [-].
+  double k_release = 0.1, k_act = 0.15;
+  double fold_limit(double gap, int k) const { return k > 0 && gap > 0 ? k_release : k_fold; }
+  double act_gap(const ContactPoint& p) const { return conformity(p) >= k_act ? h_on : 0.0; }
   long fold_jumps = 0;      // first points moved to another point at a fold
   long dropped_loaded = 0;  // loaded points given up for a closer extra point (overflow)
 
@@ -696,7 +703,9 @@ bool VehicleTrackSystem::Impl::classify_points(double t, std::span<double> y, co
       const double kf = dir ? 1.5 * k_fold : k_fold;
       for (int k = kPoints - 1; k >= 1 && !changed; --k)
         if (wg.on[static_cast<std::size_t>(k)] &&
-            wg.kappa[static_cast<std::size_t>(k)] < kf + slack(kPoints + 3 + k))
+            wg.kappa[static_cast<std::size_t>(k)] <
+                kf / k_fold * fold_limit(wg.gap[static_cast<std::size_t>(k)], k) +
+                    slack(kPoints + 3 + k))
           off(k), changed = true;
       if (!changed && wg.kappa[0] < kf + slack(kPoints + 3)) {
         const int b = best_extra();
@@ -748,7 +757,7 @@ bool VehicleTrackSystem::Impl::classify_points(double t, std::span<double> y, co
           changed = true;
         }
       // 5. activation; 6. overflow.
-      if (!changed && wg.has_candidate && free_k > 0 && wg.c < h_on + slack(1)) {
+      if (!changed && wg.has_candidate && free_k > 0 && wg.c < act_gap(wg.cand) + slack(1)) {
         set_s(w + kContacts * free_k, wg.cand.s);
         sl[static_cast<std::size_t>(free_k)].active = true, changed = true;
       } else if (!changed && wg.has_candidate && free_k < 0 && wg.c < slack(1)) {
@@ -925,12 +934,13 @@ bool VehicleTrackSystem::roots(double t, std::span<const double> y, std::span<co
       at(1 + k) = on ? wg.gap[static_cast<std::size_t>(k)] - s.h_off : 1.0;
     }
     at(0) = wg.gap[0];
-    at(1) = free ? wg.c - s.h_on : wg.c;
+    at(1) = free && wg.has_candidate ? wg.c - s.act_gap(wg.cand) : wg.c;
     at(kPoints + 1) = any_extra ? wg.gap[0] - s.h_off : 1.0;
     at(kPoints + 2) = wg.n_on >= 2 ? wg.sep - s.d_merge : 1.0;
     for (int k = 0; k < kPoints; ++k)
       at(kPoints + 3 + k) = wg.on[static_cast<std::size_t>(k)]
-                                ? wg.kappa[static_cast<std::size_t>(k)] - s.k_fold
+                                ? wg.kappa[static_cast<std::size_t>(k)] -
+                                      s.fold_limit(wg.gap[static_cast<std::size_t>(k)], k)
                                 : 1.0;
   }
   return true;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "model/dae/fd_jacobian.hpp"
+#include "model/excitation/harmonic.hpp"
 #include "model/profiles/standard_profiles.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "model/vehicle/vehicle.hpp"
@@ -131,13 +132,55 @@ TEST_CASE("flange contact: on 60E1 the conformal tread and flange-root folds are
   // (k_w + k_r -> 0) as the wheelset shifts (tests/model/contact/second_point_test.cpp);
   // the fold roots hand the load to the neighbouring point before Newton loses it.
   const FlangeRun r = run_lateral_load(3.5, 0.5, true);
-  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches "
-                               << r.switches << ", fold jumps " << r.folds
-                               << ", candidate searches " << r.searches << ", momentum error "
-                               << r.momentum_error << " N");
+  INFO(r.res.stats.to_string() << "; events " << r.res.events.size() << ", switches " << r.switches
+                               << ", fold jumps " << r.folds << ", candidate searches "
+                               << r.searches << ", momentum error " << r.momentum_error << " N");
   CHECK_THAT(r.res.t, WithinAbs(0.5, 1e-12));
   CHECK(r.folds >= 1);
   CHECK(r.switches <= 80);  // as above
   CHECK(r.dropped == 0);
   CHECK(r.momentum_error < 1e-4 * 4.4e5);  // 1e-4 of the vehicle weight (~4.4e5 N)
+}
+
+TEST_CASE("flange contact: a large alignment irregularity drives the wheels against the flanges",
+          "[system][flange][events]") {
+  // Alignment 8 mm at 8 m (faded in over 2 m) at 30 m/s on S1002/60E2: the rails swing by
+  // 8 mm in 0.13 s, a lateral rail acceleration of A (2 pi V / lambda)^2 = 4.4 m/s^2 that
+  // creep steering cannot follow, so the flanges must push the wheelsets.
+  auto cfg = flange_config();
+  model::HarmonicParams hp;
+  hp.component = model::Component::kAlignment;
+  hp.wavelength = 8.0, hp.amplitude = 8e-3, hp.x_start = 0.0, hp.fade_in = 2.0;
+  cfg.irregularity = std::make_shared<model::HarmonicIrregularity>(hp);
+  cfg.start_position = -0.2 - model::Vehicle(cfg.vehicle).wheel_contact_point(1, 0).x();
+  model::VehicleTrackSystem sys(cfg);
+  solvers::IntegratorOptions opt;
+  opt.rtol = 1e-6, opt.atol = 1e-10;
+  solvers::IdaIntegrator ida(opt);
+  solvers::SolveRequest req;
+  req.t_end = 0.3;
+  double n_flange = 0, angle = 0;
+  for (int i = 1; i <= 300; ++i) req.output_times.push_back(i * 1e-3);
+  req.observer = [&](double t, std::span<const double> y, std::span<const double>) {
+    for (int c = 0; c < 8 * sys.points_per_wheel(); ++c) {
+      model::WheelContactState st;
+      if (sys.contact_state(t, y, c, st) && st.contact_angle > kFlange &&
+          st.normal_force > n_flange)
+        n_flange = st.normal_force, angle = st.contact_angle;
+    }
+    return true;
+  };
+  const auto res = ida.solve(sys, req);
+  int switches = 0;
+  for (const auto& e : res.events) switches += e.action == model::EventAction::Reinitialise;
+  INFO(res.stats.to_string() << "; events " << res.events.size() << ", switches " << switches
+                             << ", fold jumps " << sys.fold_jumps() << ", max flange force "
+                             << n_flange << " N at " << angle * 180 / M_PI << " deg");
+  CHECK_THAT(res.t, WithinAbs(req.t_end, 1e-12));
+  CHECK(n_flange > 1e4);             // [N]
+  CHECK(angle > 65.0 * M_PI / 180);  // S1002 flange flank 70 deg, as above
+  CHECK(angle < 72.0 * M_PI / 180);
+  // Bounded: every switch needs 0.1 mm of gap travel (or a fold); measured 43 over 8 wheels.
+  CHECK(switches <= 80);
+  CHECK(sys.dropped_loaded_contacts() == 0);
 }
