@@ -70,7 +70,7 @@ int run(const RunOptions& o) {
     return 0;
   }
   auto system = rr::make_system(c);
-  railflex::solvers::IdaIntegrator ida(rr::integrator_options(c.solver));
+  railflex::solvers::IdaIntegrator ida(rr::integrator_options(c.solver, *system));
   rr::DriverOptions d;
   d.out_dir = o.out;
   d.t_end = system->initial_time() + c.run.t_end;

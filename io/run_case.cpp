@@ -303,6 +303,8 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
                       s->where("name"), c.solver.name));
     c.solver.rtol = positive(*s, "rtol", "relative tolerance");
     c.solver.atol = positive(*s, "atol", "absolute tolerance");
+    c.solver.atol_velocity =
+        non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
     c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
     const double order = s->number_or("max_order", 5.0);
     if (order != std::floor(order) || order < 1.0 || order > 5.0)
@@ -314,6 +316,10 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
         c.solver.linear_solver != "klu")
       throw InputError(fmt::format("{}: solver.linear_solver = \"{}\": expected auto, dense or klu",
                                    s->where("linear_solver"), c.solver.linear_solver));
+    c.solver.error_test = s->string_or("error_test", c.solver.error_test);
+    if (c.solver.error_test != "differential" && c.solver.error_test != "all")
+      throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",
+                                   s->where("error_test"), c.solver.error_test));
   }
   file.check_all_used();
 

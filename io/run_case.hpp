@@ -67,9 +67,15 @@ struct SolverSettings {
   std::string name = "ida";
   double rtol = 1e-5;
   double atol = 1e-8;
+  // Absolute tolerance of the velocity unknowns v [m/s, rad/s]; 0 = atol * 2 pi * 1 kHz
+  // (the velocity of an atol-sized displacement at the top of the resolved band).
+  double atol_velocity = 0.0;
   double max_step = 0.0;  // s, 0 = unlimited
   int max_order = 5;
   std::string linear_solver = "auto";  // auto | dense | klu
+  // Unknowns in the local error test: "differential" (q, v; the contact parameters s follow
+  // from q through g = 0) or "all" (s too).
+  std::string error_test = "differential";
 };
 
 struct RunCase {

@@ -89,10 +89,13 @@ model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
   r.shear_coefficient_lateral =
       section_value(rail, sec, "shear_coefficient_lateral", "a shear coefficient", false);
   r.centroid_height = section_value(rail, sec, "centroid_height", "a height in m", true);
+  r.height = section_value(rail, sec, "height", "a rail height in m", true);
   sf.check_all_used();
 
   const Reader rr{rail};
   p.rail_half_spacing = rr.positive("half_spacing", "a lateral distance in m");
+  p.rail_loss_factor = rail.number_or("loss_factor", 0.0);
+  p.rail_loss_frequency = rail.number_or("loss_frequency", 1000.0);
 
   const Reader sl{root.table("sleeper")};
   p.sleeper_spacing = sl.positive("spacing", "a sleeper spacing in m");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "model/common/errors.hpp"
 
 #ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
@@ -82,12 +84,28 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase&) {
 std::vector<std::string> channel_units(const model::DaeSystem&) { return {}; }
 #endif
 
+solvers::IntegratorOptions integrator_options(const io::SolverSettings& s,
+                                              const model::DaeSystem& system) {
+  solvers::IntegratorOptions o = integrator_options(s);
+#ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
+  if (const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(&system)) {
+    const double atol_v = s.atol_velocity > 0.0 ? s.atol_velocity : s.atol * 2.0 * M_PI * 1000.0;
+    o.atol_vector.assign(system.size(), s.atol);
+    for (int i = vts->num_q(); i < 2 * vts->num_q(); ++i)
+      o.atol_vector[static_cast<std::size_t>(i)] = atol_v;
+  }
+#endif
+  return o;
+}
+
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   solvers::IntegratorOptions o;
   o.rtol = s.rtol;
   o.atol = s.atol;
   o.max_step = s.max_step;
   o.max_order = s.max_order;
+  o.error_control = s.error_test == "all" ? solvers::ErrorControl::ExcludeIndex2
+                                          : solvers::ErrorControl::ExcludeAlgebraic;
   o.linear_solver = s.linear_solver == "dense" ? solvers::LinearSolverKind::Dense
                     : s.linear_solver == "klu" ? solvers::LinearSolverKind::Klu
                                                : solvers::LinearSolverKind::Auto;

@@ -31,5 +31,9 @@ std::vector<std::string> channel_units(const model::DaeSystem& system);
 
 // Integrator options from the case's [solver] table.
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& solver);
+// Same, with per-unknown absolute tolerances for the coupled model: atol on q and s,
+// solver.atol_velocity on v.
+solvers::IntegratorOptions integrator_options(const io::SolverSettings& solver,
+                                              const model::DaeSystem& system);
 
 }  // namespace railflex::run

@@ -68,7 +68,7 @@ int jac_cb(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vecto
            N_Vector) {
   auto* d = static_cast<CallbackData*>(user);
   try {
-    if (d->form->refresh_pattern()) install_pattern(*d, J, true);
+    if (d->form->refresh_pattern(t)) install_pattern(*d, J, true);
     const auto& p = d->form->pattern();
     if (!d->dense) {  // SUNMatZero_Sparse cleared the index arrays: restore them
       std::copy(p.col_ptr().begin(), p.col_ptr().end(), SM_INDEXPTRS_S(J));

@@ -132,7 +132,8 @@ void ExplicitForm::build_pattern() {
   }
 }
 
-bool ExplicitForm::refresh_pattern() {
+bool ExplicitForm::refresh_pattern(double t) {
+  system_->prepare_jacobian(t, y_);
   if (system_->pattern_revision() == revision_) return false;
   build_pattern();
   fd_->rebuild(pattern_);

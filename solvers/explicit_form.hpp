@@ -51,8 +51,10 @@ class ExplicitForm {
 
   // Pattern of df/dy_d (size() x size(), diagonal included); rebuilt by refresh_pattern().
   const model::SparsityPattern& pattern() const { return pattern_; }
-  // Re-derives the pattern if the model's pattern_revision() changed; true if it did.
-  bool refresh_pattern();
+  // Lets the model move its coupling windows for a Jacobian at t (DaeSystem::prepare_jacobian,
+  // on the last full state), then re-derives the pattern if pattern_revision() changed; true
+  // if it did.
+  bool refresh_pattern(double t);
   bool analytic_jacobian() const { return analytic_; }
   // values (on pattern()) <- df/dy_d at (t, y_d); fy = f(t, y_d). floor: smallest
   // FD increment magnitude per unknown (may be empty). Allocation-free.

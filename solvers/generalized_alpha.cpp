@@ -252,6 +252,7 @@ SolveResult GeneralizedAlphaIntegrator::solve(model::DaeSystem& system,
   for (long k = 0; k < nsteps && !stop; ++k) {
     if (st.steps >= o.max_steps)
       fail("TOO_MUCH_WORK", fmt::format("more than max_steps = {} steps", o.max_steps));
+    system.prepare_jacobian(t, y);
     if (system.pattern_revision() != revision) {
       rebuild();
       have_matrix = false;

@@ -204,7 +204,7 @@ SolveResult Rosenbrock4Integrator::solve(model::DaeSystem& system, const SolveRe
     std::copy(fs.begin(), fs.end(), dxdt);
   };
   auto jac = [&](const double* x, double* J, double t, double* dfdt) {
-    d.form.refresh_pattern();
+    d.form.refresh_pattern(t);
     const auto& p = d.form.pattern();
     values.resize(static_cast<std::size_t>(p.nnz()));
     std::copy(x, x + nd, xs.begin());

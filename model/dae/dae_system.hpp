@@ -58,6 +58,10 @@ class DaeSystem {
   // Incremented by the model whenever jacobian_pattern() changes (e.g. a moving
   // contact window); the solver then redoes the symbolic factorisation.
   virtual std::uint64_t pattern_revision() const { return 0; }
+  // Called by every solver before it reads jacobian_pattern() for a Jacobian evaluation at
+  // (t, y): a model with moving coupling windows may move them here (and bump
+  // pattern_revision()). Never called inside a residual evaluation.
+  virtual void prepare_jacobian(double /*t*/, std::span<const double> /*y*/) {}
 
   // Analytic Jacobian: values of J on jacobian_pattern(), in CSC order.
   // If has_jacobian() is false the solver uses a coloured finite-difference one.

@@ -1,7 +1,9 @@
 #include "model/system/vehicle_track_system.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include "model/contact/creepage.hpp"
 #include "model/contact/search.hpp"
 #include "model/excitation/irregularity.hpp"
+#include "model/track/track_model.hpp"
 #include "model/vehicle/vehicle.hpp"
 
 namespace railflex::model {
@@ -47,9 +50,16 @@ void validate(const SystemConfig& c) {
   c.geometry.validate("geometry");
   if (c.wheel_profile.name.empty() && c.wheel_profile.radius_increase.empty())
     throw InputError("profiles.wheel: no wheel profile given");
-  if (c.track.kind != TrackKind::kRigid)
-    throw InputError(
-        "track.kind: only the rigid track is implemented in VehicleTrackSystem so far");
+  if (c.track.kind == TrackKind::kFlexible) {
+    validate(c.track.params);
+    const auto& r = c.track.params.rail;
+    if (!(r.height > r.centroid_height))
+      throw InputError(
+          "track.rail.height: the coupled model needs the rail height (foot to crown, m) above "
+          "the centroid height, e.g. height = 0.172 for 60E1");
+    if (c.track.window_half_elements < 2)
+      throw InputError("track.window_half_elements must be >= 2");
+  }
   if (c.wheelset.model != WheelsetModel::kRigid) {
     if (!c.wheelset.modal) throw InputError("wheelset.modal: Models II-IV need modal data");
     const auto& md = *c.wheelset.modal;
@@ -88,11 +98,24 @@ struct VehicleTrackSystem::Impl {
   std::vector<double> lin_y, lin_yp;                  // constant dF/dy, dF/dy' on the pattern
   std::array<double, kWheelsets> x_offset{};          // wheelset x in the vehicle frame
   std::array<std::array<int, 5>, kWheelsets> rdof{};  // y, z, roll, yaw, spin (-1)
-  // Local contact block of each wheelset: columns (q, v of its DOFs and modes, s of its 2
-  // contacts) and rows (v-rows of its DOFs and modes, g rows).
-  std::array<std::vector<int>, kWheelsets> cols, vrows;
-  std::array<std::vector<Index>, kWheelsets> pos;  // pattern position (row-local major)
-  std::vector<PointMap> axle_box_maps;             // ws end of each primary element (+ modes)
+  // Rows of each wheelset's contact forces (its rigid DOFs, then its modes).
+  std::array<std::vector<int>, kWheelsets> vrows;
+  std::vector<PointMap> axle_box_maps;  // ws end of each primary element (+ modes)
+  // FE track (TrackKind::kFlexible): its DOFs are q[t0 .. t0 + nt); null on rigid rails.
+  std::unique_ptr<TrackModel> track;
+  int t0 = 0, nt = 0;
+  double rail_drop = 0;  // rail crown to the rail axis (centroid), height - centroid_height [m]
+  // Rail-node window of each contact: the Jacobian pattern holds the coupling of the contact
+  // to every rail DOF of the window; prepare_jacobian() moves the windows (docs/coupled-model.md).
+  std::array<NodeWindow, kContacts> window{};
+  std::uint64_t revision = 0;
+  int window_moves = 0;
+  // Linear part of the Jacobian (row, col, dF/dy, dF/dy'), the pattern's base entries.
+  struct LinearEntry {
+    Index row, col;
+    double dy, dyp;
+  };
+  std::vector<LinearEntry> linear;
   std::vector<double> y_static, y_init;
   int static_iters = 0;
   double static_res = 0;
@@ -100,6 +123,9 @@ struct VehicleTrackSystem::Impl {
   mutable Eigen::VectorXd tmp, ywork;
   mutable std::array<Eigen::VectorXd, 2> fl;  // local forces (base, perturbed)
   mutable std::array<std::array<double, 8>, 2> gl;
+  mutable std::array<std::array<double, kRailPointDofs>, 2> frl;  // rail forces (base, perturbed)
+  mutable std::array<std::array<int, kRailPointDofs>, 2> drl;     // their rail DOFs
+  mutable std::vector<double> ywork_p;                            // y' scratch (zeros) for statics
 
   explicit Impl(const SystemConfig& config)
       : cfg(config),
@@ -108,25 +134,81 @@ struct VehicleTrackSystem::Impl {
 
   int modal(int ws, int j) const { return nv + (ws - 1) * nm + j; }
 
-  // Contact evaluation of contact c (ws = c/2 + 1, side = c%2). Writes the generalised
-  // forces into f (indexed by the local v-rows of the wheelset), the residual g (4).
-  bool eval_contact(double t, std::span<const double> y, int c, double* f, double* g,
-                    WheelContactState* out) const;
-  bool wheelset_terms(double t, std::span<const double> y, int ws, Eigen::VectorXd& f,
-                      std::array<double, 8>& g) const {
-    f.setZero();
-    for (int side = 0; side < 2; ++side)
-      if (!eval_contact(t, y, 2 * (ws - 1) + side, f.data(), g.data() + 4 * side, nullptr))
-        return false;
-    return true;
+  // Track x of wheelset ws (1..4) at t.
+  double wheel_x(int ws, double t) const {
+    return cfg.start_position + x_offset[static_cast<std::size_t>(ws - 1)] + cfg.speed * t;
   }
+  // Rail under contact c at t: FE rail section (if any) plus irregularity, as the contact
+  // geometry's RailPose; rp and vel (optional) receive the FE rail point and section velocity.
+  bool rail_state(double t, std::span<const double> y, int c, RailPose& pose, RailPoint* rp,
+                  Vector6d* vel) const;
+  // Contact evaluation of contact c (ws = c/2 + 1, side = c%2). Adds the generalised forces
+  // to f (indexed by the local v-rows of the wheelset), writes the residual g (4) and, on the
+  // FE track, the generalised rail forces frail on the rail DOFs rail_dofs (kRailPointDofs).
+  bool eval_contact(double t, std::span<const double> y, int c, double* f, double* g,
+                    WheelContactState* out, double* frail = nullptr,
+                    int* rail_dofs = nullptr) const;
+  bool residual(double t, std::span<const double> y, std::span<const double> yp,
+                std::span<double> res) const;
+  bool jacobian(double t, std::span<const double> y, double cj, std::span<double> values) const;
   void build();
+  void build_pattern();
+  bool move_windows(double t, bool force);
   void solve_static();
 };
 
 // Contact c: dummy pose -> g(q, s); Hertz normal force on the penetration; creep law.
+bool VehicleTrackSystem::Impl::rail_state(double t, std::span<const double> y, int c,
+                                          RailPose& rail, RailPoint* rp, Vector6d* vel) const {
+  const int ws = c / 2 + 1, side = c % 2;
+  const double x = wheel_x(ws, t);
+  rail = RailPose{};
+  if (cfg.irregularity) {
+    const RailOffsets o = cfg.irregularity->at(x);
+    rail.lateral = o.y[static_cast<std::size_t>(side)];
+    rail.vertical = o.z[static_cast<std::size_t>(side)];
+    rail.lateral_slope = o.dy_dx[static_cast<std::size_t>(side)];
+    rail.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
+  }
+  if (!track) {
+    if (vel) vel->setZero();
+    return true;
+  }
+  RailPoint local;
+  RailPoint& p = rp ? *rp : local;
+  if (!track->rail_point(side ? Rail::right : Rail::left, x, p, t0)) return false;
+  // Section pose (v, w, roll, pitch, yaw) = h q and its velocity h q' at x
+  // (model/track/track_model.hpp). The surface slopes are the section rotations (yaw = dy/dx,
+  // -pitch = dz/dx of the bending rotation): they are nodal DOFs, hence continuous as the
+  // wheel crosses a node, whereas the interpolated dw/dx of a Timoshenko element jumps by the
+  // shear-strain difference (~1e-4 under a wheel load), which would make s jump. The torsion
+  // rate d(roll)/dx (piecewise constant) is neglected over the patch (|x_r| ~ mm).
+  double pose[6] = {0, 0, 0, 0, 0, 0}, rate[6] = {0, 0, 0, 0, 0, 0};
+  const double* q = y.data();
+  const double* v = y.data() + nq;
+  for (int i = 0; i < kRailPointDofs; ++i) {
+    const double qi = q[p.dofs[static_cast<std::size_t>(i)]];
+    const double vi = v[p.dofs[static_cast<std::size_t>(i)]];
+    for (int r = 1; r < 6; ++r) pose[r] += p.h(r, i) * qi, rate[r] += p.h(r, i) * vi;
+  }
+  // The contact geometry rotates the rail profile by the torsion tau about the track's x axis
+  // (y = z = 0, model/contact/contact_point.cpp); the FE section turns about its own axis at
+  // c = (y_c, z_c) = (+-rail_y, rail_drop) (z down, crown at z = 0). Rotation about c =
+  // rotation about the origin + the translation (tau z_c, -tau y_c) (docs/coupled-model.md).
+  const double yc = (side ? 1.0 : -1.0) * geom.pair(side ? Side::right : Side::left).rail_y;
+  rail.lateral += pose[1] + rail_drop * pose[3];
+  rail.vertical += pose[2] - yc * pose[3];
+  rail.torsion += pose[3];
+  rail.lateral_slope += pose[5];
+  rail.vertical_slope -= pose[4];
+  if (vel)
+    for (int r = 0; r < 6; ++r) (*vel)(r) = rate[r];
+  return true;
+}
+
 bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y, int c, double* f,
-                                            double* g, WheelContactState* out) const {
+                                            double* g, WheelContactState* out, double* frail,
+                                            int* rail_dofs) const {
   const int ws = c / 2 + 1, side = c % 2;
   const Side sd = side ? Side::right : Side::left;
   const WheelRailPair& pair = geom.pair(sd);
@@ -159,16 +241,11 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     py += tr.y(), pz += tr.z(), proll += th.x(), pyaw += th.z();
     vy += trd.y(), vz += trd.z(), vroll += thd.x(), vyaw += thd.z(), vspin += thd.y();
   }
-  // Rail surface: rigid rail + irregularity offsets at the wheelset's track position.
-  const double x = cfg.start_position + x_offset[static_cast<std::size_t>(ws - 1)] + V * t;
+  // Rail surface: FE rail section (or rigid rail) + irregularity at the wheelset's position.
   RailPose rail;
-  if (cfg.irregularity) {
-    const RailOffsets o = cfg.irregularity->at(x);
-    rail.lateral = o.y[static_cast<std::size_t>(side)];
-    rail.vertical = o.z[static_cast<std::size_t>(side)];
-    rail.lateral_slope = o.dy_dx[static_cast<std::size_t>(side)];
-    rail.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
-  }
+  RailPoint rp;
+  Vector6d rvel;
+  if (!rail_state(t, y, c, rail, track ? &rp : nullptr, &rvel)) return false;
   const PoseVector pv = pose_vector(WheelsetPose{py, pz, proll, pyaw}, rail);
   const ContactParams s(
       y[static_cast<std::size_t>(s0 + 4 * c)], y[static_cast<std::size_t>(s0 + 4 * c + 1)],
@@ -190,14 +267,23 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
   Vec3 e1 = Vec3::UnitX() - nrm.x() * nrm;
   e1.normalize();
   const Vec3 e2 = nrm.cross(e1);
-  // Creepages (Kalker 1990 sec. 1.4): wheel material point velocity; rigid rail at rest.
+  // Creepages (Kalker 1990 sec. 1.4): wheel and rail material point velocities. The rail
+  // section rotates about its axis (rail_drop below the crown, under the profile origin);
+  // the irregularity is fixed geometry (no material velocity). Rigid rails are at rest.
   const Vec3 centre(0.0, py, pz - pair.r0);
   const Vec3 arm = cp.wheel_point - centre;
   const Vec3 axis(-std::sin(pyaw) * std::cos(proll), std::cos(pyaw) * std::cos(proll),
                   std::sin(proll));
   const Vec3 omega = Vec3(vroll, 0, vyaw) + (-V / pair.r0 + vspin) * axis;
   const MaterialPointMotion wheel = material_point_motion(Vec3(V, vy, vz), omega, arm);
-  cr = creepages(ContactFrame{e1, e2, nrm}, wheel, MaterialPointMotion{}, V);
+  const double sg = side ? 1.0 : -1.0;
+  const Vec3 rail_axis(0.0, sg * pair.rail_y + rail.lateral - rail_drop * rail.torsion,
+                       rail_drop + rail.vertical + sg * pair.rail_y * rail.torsion);
+  MaterialPointMotion rail_motion;
+  if (track)
+    rail_motion = material_point_motion(Vec3(0.0, rvel(1), rvel(2)),
+                                        Vec3(rvel(3), rvel(4), rvel(5)), cp.rail_point - rail_axis);
+  cr = creepages(ContactFrame{e1, e2, nrm}, wheel, rail_motion, V);
   if (pen > 0) {
     try {
       // Hertz: N = C_H delta^(3/2) (Johnson 1985 sec. 4.2), curvatures at the contact point.
@@ -229,6 +315,19 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     out->xi = cr.xi, out->eta = cr.eta, out->phi = cr.phi;
     out->y_wheel = cp.y_wheel, out->y_rail = cp.y_rail;
     out->contact_angle = cp.contact_angle;
+  }
+  if (frail && track) {
+    // Rail: the reaction (-F, -M) at the rail contact point as a wrench on the rail axis,
+    // distributed by the transpose of the section interpolation, Q = h^T w (consistent nodal
+    // loads, model/track/track_model.hpp add_load).
+    const Vec3 fr = -force;
+    const Vec3 mr = (cp.rail_point - rail_axis).cross(fr) - moment;
+    Vector6d wrench;
+    wrench << fr, mr;
+    for (int i = 0; i < kRailPointDofs; ++i) {
+      frail[i] = rp.h.col(i).dot(wrench);
+      rail_dofs[i] = rp.dofs[static_cast<std::size_t>(i)];
+    }
   }
   if (f) {
     // Generalised forces by virtual work: rigid DOFs Q = [F; (p - c_rigid) x F + M]
@@ -266,7 +365,14 @@ void VehicleTrackSystem::Impl::build() {
       throw InputError("wheelset.model: the modal data hold no mode of this model");
   }
   nm = static_cast<int>(mode_ids.size());
-  nq = nv + kWheelsets * nm;
+  // FE track block after the modal coordinates.
+  t0 = nv + kWheelsets * nm;
+  if (cfg.track.kind == TrackKind::kFlexible) {
+    track = std::make_unique<TrackModel>(cfg.track.params);
+    nt = track->size();
+    rail_drop = cfg.track.params.rail.height - cfg.track.params.rail.centroid_height;
+  }
+  nq = t0 + nt;
   s0 = 2 * nq;
   n = s0 + 4 * kContacts;
   for (int j = 0; j < nm; ++j) {
@@ -316,75 +422,137 @@ void VehicleTrackSystem::Impl::build() {
       ct.emplace_back(i, i, 2 * mode_zeta[static_cast<std::size_t>(j)] * w * mm);
       kt.emplace_back(i, i, w * w * mm);
     }
+  if (track) {
+    // Track block (model/track/track_model.hpp), assembled once, at offset t0.
+    auto add_track = [&](const SparseMatrixD& a, Triplets& dst) {
+      for (int cc = 0; cc < a.outerSize(); ++cc)
+        for (SparseMatrixD::InnerIterator it(a, cc); it; ++it)
+          dst.emplace_back(t0 + it.row(), t0 + it.col(), it.value());
+    };
+    add_track(track->mass(), mt), add_track(track->damping(), ct),
+        add_track(track->stiffness(), kt);
+    const double length = track->layout().rail_length();
+    for (int k = 1; k <= kWheelsets; ++k)
+      if (wheel_x(k, 0.0) < 0.0 || wheel_x(k, 0.0) > length)
+        throw InputError("run.x_start: wheelset " + std::to_string(k) +
+                         " starts at x = " + std::to_string(wheel_x(k, 0.0)) +
+                         " m, outside the FE track [0, " + std::to_string(length) + "] m");
+  }
   mass.resize(nq, nq), damp.resize(nq, nq), stiff.resize(nq, nq);
   mass.setFromTriplets(mt.begin(), mt.end());
   damp.setFromTriplets(ct.begin(), ct.end());
   stiff.setFromTriplets(kt.begin(), kt.end());
   mass.makeCompressed(), damp.makeCompressed(), stiff.makeCompressed();
   fg = Eigen::VectorXd::Zero(nq);
-  fg.head(nv) = vehicle.gravity();
-  // Local contact blocks.
+  fg.head(nv) = vehicle.gravity();  // the track's own weight is in its reference state
+  // Rows of each wheelset's contact forces: its rigid DOFs, then its modes.
   for (int k = 1; k <= kWheelsets; ++k) {
-    auto& cl = cols[static_cast<std::size_t>(k - 1)];
     auto& vr = vrows[static_cast<std::size_t>(k - 1)];
-    cl.clear(), vr.clear();
+    vr.clear();
     for (int dd : rdof[static_cast<std::size_t>(k - 1)])
       if (dd >= 0) vr.push_back(dd);
     for (int j = 0; j < nm; ++j) vr.push_back(modal(k, j));
-    for (int i : vr) cl.push_back(i);
-    for (int i : vr) cl.push_back(nq + i);
-    for (int i = 0; i < 8; ++i) cl.push_back(s0 + 8 * (k - 1) + i);
   }
-  // Pattern: q-rows (I cj, -I), v-rows (K | C + cj M), contact blocks.
-  std::vector<std::pair<Index, Index>> e;
-  for (int i = 0; i < nq; ++i) e.emplace_back(i, i), e.emplace_back(i, nq + i);
-  auto add_sp = [&](const SpMat& a, int col_off) {
+  // Linear part of J = dF/dy + cj dF/dy': q-rows (cj I | -I), v-rows (K | C + cj M).
+  linear.clear();
+  for (int i = 0; i < nq; ++i) {
+    linear.push_back({i, i, 0.0, 1.0});
+    linear.push_back({i, nq + i, -1.0, 0.0});
+  }
+  auto add_linear = [&](const SpMat& a, int col_off, bool dyp) {
     for (int cc = 0; cc < a.outerSize(); ++cc)
       for (SpMat::InnerIterator it(a, cc); it; ++it)
-        e.emplace_back(nq + it.row(), col_off + it.col());
+        linear.push_back(
+            {nq + it.row(), col_off + it.col(), dyp ? 0.0 : it.value(), dyp ? it.value() : 0.0});
   };
-  add_sp(mass, nq), add_sp(damp, nq), add_sp(stiff, 0);
-  for (int k = 0; k < kWheelsets; ++k)
-    for (int col : cols[static_cast<std::size_t>(k)]) {
-      for (int r : vrows[static_cast<std::size_t>(k)]) e.emplace_back(nq + r, col);
-      for (int r = 0; r < 8; ++r) e.emplace_back(s0 + 8 * k + r, col);
+  add_linear(stiff, 0, false), add_linear(damp, nq, false), add_linear(mass, nq, true);
+  tmp.resize(nq), ywork.resize(n);
+  ywork_p.assign(static_cast<std::size_t>(n), 0.0);
+  fl[0].resize(static_cast<Eigen::Index>(vrows[0].size()));
+  fl[1].resize(static_cast<Eigen::Index>(vrows[0].size()));
+  move_windows(0.0, true);
+}
+
+// Pattern: the linear part plus, per contact, the block of its wheelset rows and g rows
+// against its wheelset DOFs and contact parameters, and on the FE track the coupling of that
+// block to every rail DOF of the contact's window and the rail-rail blocks of the window's
+// elements (the contact couples v, w and roll of the two nodes of the element under it).
+void VehicleTrackSystem::Impl::build_pattern() {
+  std::vector<std::pair<Index, Index>> e;
+  e.reserve(linear.size() + 4096);
+  for (const auto& l : linear) e.emplace_back(l.row, l.col);
+  std::vector<int> wcols, wrows, wdofs;
+  for (int c = 0; c < kContacts; ++c) {
+    const auto& vr = vrows[static_cast<std::size_t>(c / 2)];
+    wcols.clear(), wrows.clear();
+    for (int i : vr) wcols.push_back(i), wcols.push_back(nq + i), wrows.push_back(nq + i);
+    for (int i = 0; i < 4; ++i) wcols.push_back(s0 + 4 * c + i), wrows.push_back(s0 + 4 * c + i);
+    for (int col : wcols)
+      for (int row : wrows) e.emplace_back(row, col);
+    if (!track) continue;
+    const NodeWindow& w = window[static_cast<std::size_t>(c)];
+    track->window_dofs(w, wdofs, t0);
+    for (int d : wdofs) {
+      for (int col : wcols) e.emplace_back(nq + d, col);
+      for (int row : wrows) e.emplace_back(row, d), e.emplace_back(row, nq + d);
     }
+    constexpr int nd = kRailNodeDofs;
+    for (int node = w.first_node; node < w.last_node; ++node) {
+      const int base = (node - w.first_node) * nd;  // window_dofs is node-major
+      for (int a = base; a < base + 2 * nd; ++a)
+        for (int b = base; b < base + 2 * nd; ++b)
+          e.emplace_back(nq + wdofs[static_cast<std::size_t>(a)],
+                         wdofs[static_cast<std::size_t>(b)]),
+              e.emplace_back(nq + wdofs[static_cast<std::size_t>(a)],
+                             nq + wdofs[static_cast<std::size_t>(b)]);
+    }
+  }
   pattern = SparsityPattern::from_entries(n, n, std::move(e));
   lin_y.assign(static_cast<std::size_t>(pattern.nnz()), 0.0);
   lin_yp = lin_y;
-  for (int i = 0; i < nq; ++i) {
-    lin_yp[static_cast<std::size_t>(pattern.find(i, i))] += 1.0;
-    lin_y[static_cast<std::size_t>(pattern.find(i, nq + i))] += -1.0;
+  for (const auto& l : linear) {
+    const auto k = static_cast<std::size_t>(pattern.find(l.row, l.col));
+    lin_y[k] += l.dy, lin_yp[k] += l.dyp;
   }
-  auto fill = [&](const SpMat& a, int col_off, std::vector<double>& dst) {
-    for (int cc = 0; cc < a.outerSize(); ++cc)
-      for (SpMat::InnerIterator it(a, cc); it; ++it)
-        dst[static_cast<std::size_t>(pattern.find(nq + it.row(), col_off + it.col()))] +=
-            it.value();
-  };
-  fill(stiff, 0, lin_y), fill(damp, nq, lin_y), fill(mass, nq, lin_yp);
-  for (int k = 0; k < kWheelsets; ++k) {
-    auto& p = pos[static_cast<std::size_t>(k)];
-    const auto& cl = cols[static_cast<std::size_t>(k)];
-    const auto& vr = vrows[static_cast<std::size_t>(k)];
-    p.clear();
-    for (int col : cl) {
-      for (int r : vr) p.push_back(pattern.find(nq + r, col));
-      for (int r = 0; r < 8; ++r) p.push_back(pattern.find(s0 + 8 * k + r, col));
-    }
-  }
-  tmp.resize(nq), ywork.resize(n);
-  fl[0].resize(static_cast<Eigen::Index>(vrows[0].size()));
-  fl[1].resize(static_cast<Eigen::Index>(vrows[0].size()));
 }
 
-// Static equilibrium: K q - f_c(q, v = 0, s) - f_g = 0, g(q, s) = 0, by damped Newton with a
-// forward-difference Jacobian (dense, small). The spin DOFs (no stiffness) are held at 0.
+// Moves every window ahead of its wheel when any wheel is within one element of its window's
+// edge (or when forced), and rebuilds the pattern: a new symbolic analysis every few metres,
+// not a new pattern every step.
+bool VehicleTrackSystem::Impl::move_windows(double t, bool force) {
+  if (!track) {
+    if (force) build_pattern();
+    return force;
+  }
+  const double le = track->layout().element_length();
+  bool need = force;
+  for (int c = 0; c < kContacts && !need; ++c) {
+    const double x = wheel_x(c / 2 + 1, t);
+    const NodeWindow& w = window[static_cast<std::size_t>(c)];
+    need = !(x >= w.x_min + le && x <= w.x_max - le);
+  }
+  if (!need) return false;
+  const int half = cfg.track.window_half_elements;
+  for (int c = 0; c < kContacts; ++c) {
+    const double x = wheel_x(c / 2 + 1, t);
+    window[static_cast<std::size_t>(c)] =
+        track->node_window(c % 2 ? Rail::right : Rail::left, x + (half - 1) * le, half);
+  }
+  build_pattern();
+  ++revision;
+  ++window_moves;
+  return true;
+}
+
+// Static equilibrium: K q - f_c(q, v = 0, s) - f_g = 0, g(q, s) = 0, by damped Newton on the
+// model's own sparse Jacobian (cj = 0: dF/dy), solved by sparse LU. The spin DOFs (no
+// stiffness) are held at 0.
 void VehicleTrackSystem::Impl::solve_static() {
   y_static.assign(static_cast<std::size_t>(n), 0.0);
+  const int nqv = t0;  // vehicle DOFs and modal coordinates
   // Start: wheelsets on contact springs (1e9 N/m per wheel) so the Hertz contacts are loaded.
   {
-    SpMat ks = stiff;
+    SpMat ks = stiff.topLeftCorner(nqv, nqv);
     Triplets extra;
     for (int w = 0; w < kWheelsets; ++w) {
       const auto& d = rdof[static_cast<std::size_t>(w)];
@@ -395,13 +563,13 @@ void VehicleTrackSystem::Impl::solve_static() {
       extra.emplace_back(d[3], d[3], 1e7);
       if (d[4] >= 0) extra.emplace_back(d[4], d[4], 1e7);
     }
-    for (int i = nv; i < nq; ++i) extra.emplace_back(i, i, 1.0);
-    SpMat ke(nq, nq);
+    for (int i = nv; i < nqv; ++i) extra.emplace_back(i, i, 1.0);
+    SpMat ke(nqv, nqv);
     ke.setFromTriplets(extra.begin(), extra.end());
     ks += ke;
     const Eigen::MatrixXd kd(ks);
-    const Eigen::VectorXd q0 = kd.ldlt().solve(fg);
-    for (int i = 0; i < nq; ++i) y_static[static_cast<std::size_t>(i)] = q0(i);
+    const Eigen::VectorXd q0 = kd.ldlt().solve(fg.head(nqv));
+    for (int i = 0; i < nqv; ++i) y_static[static_cast<std::size_t>(i)] = q0(i);
     // Profiles need not touch at z = 0: lower each wheelset by its smallest gap there.
     double g0 = 0;
     for (int side = 0; side < 2; ++side) {
@@ -411,72 +579,123 @@ void VehicleTrackSystem::Impl::solve_static() {
       g0 = std::max(g0, set.points[0].gap);
     }
     for (const auto& d : rdof) y_static[static_cast<std::size_t>(d[1])] += g0;
+    if (track) {
+      // FE track: its deflection under an eighth of the vehicle weight per wheel, and the
+      // vehicle lowered by the mean deflection under the wheels.
+      Eigen::VectorXd f = Eigen::VectorXd::Zero(nq);
+      Vector6d wrench = Vector6d::Zero();
+      wrench(2) = fg.head(nv).sum() / kContacts;  // fg: +m g on the z rows (z down)
+      for (int c = 0; c < kContacts; ++c) {
+        RailPoint p;
+        if (!track->rail_point(c % 2 ? Rail::right : Rail::left, wheel_x(c / 2 + 1, 0.0), p, t0))
+          throw ModelError("static equilibrium: a wheel lies outside the FE track");
+        TrackModel::add_load(p, wrench, f);
+      }
+      const SpMat ktt = stiff.block(t0, t0, nt, nt);
+      Eigen::SimplicialLDLT<SpMat> ldlt(ktt);
+      if (ldlt.info() != Eigen::Success)
+        throw ModelError("static equilibrium: the FE track stiffness is singular");
+      const Eigen::VectorXd qt = ldlt.solve(f.segment(t0, nt));
+      for (int i = 0; i < nt; ++i) y_static[static_cast<std::size_t>(t0 + i)] = qt(i);
+      double mean = 0;
+      std::array<double, kWheelsets> under{};
+      for (int c = 0; c < kContacts; ++c) {
+        RailPose rp;
+        rail_state(0.0, y_static, c, rp, nullptr, nullptr);
+        under[static_cast<std::size_t>(c / 2)] += 0.5 * rp.vertical;
+        mean += rp.vertical / kContacts;
+      }
+      for (int k = 1; k <= kWheelsets; ++k)
+        y_static[static_cast<std::size_t>(rdof[static_cast<std::size_t>(k - 1)][1])] +=
+            under[static_cast<std::size_t>(k - 1)];
+      for (int b = 0; b < 3; ++b) {
+        const int iz = vehicle.body(b).index[BodyDofs::kZ];
+        if (iz >= 0) y_static[static_cast<std::size_t>(iz)] += mean;
+      }
+    }
   }
   // Contact points by the global search at that pose.
   for (int cidx = 0; cidx < kContacts; ++cidx) {
     const int ws = cidx / 2 + 1, side = cidx % 2;
     const auto& d = rdof[static_cast<std::size_t>(ws - 1)];
     const auto& pair = geom.pair(side ? Side::right : Side::left);
+    RailPose rail;
+    if (!rail_state(0.0, y_static, cidx, rail, nullptr, nullptr))
+      throw ModelError("static equilibrium: a wheel lies outside the track");
     const PoseVector pv = pose_vector(WheelsetPose{y_static[static_cast<std::size_t>(d[0])],
                                                    y_static[static_cast<std::size_t>(d[1])],
                                                    y_static[static_cast<std::size_t>(d[2])],
                                                    y_static[static_cast<std::size_t>(d[3])]},
-                                      RailPose{});
-    const ContactSet set = find_contacts(pair, pv, RailPose{});
+                                      rail);
+    const ContactSet set = find_contacts(pair, pv, rail);
     if (set.count == 0)
       throw ModelError("static equilibrium: no contact point found on wheel " +
                        std::to_string(cidx));
     for (int i = 0; i < 4; ++i)
       y_static[static_cast<std::size_t>(s0 + 4 * cidx + i)] = set.points[0].s(i);
   }
-  // Unknowns: q (without spin) and s.
-  std::vector<int> unk;
+  // Unknowns: q (without spin) and s; equations: their v-rows and the g rows.
+  std::vector<int> red(static_cast<std::size_t>(n), -1), unk;
   for (int i = 0; i < nq; ++i) {
     bool spin = false;
     for (const auto& d : rdof) spin = spin || d[4] == i;
-    if (!spin) unk.push_back(i);
+    if (!spin) red[static_cast<std::size_t>(i)] = static_cast<int>(unk.size()), unk.push_back(i);
   }
-  for (int i = s0; i < n; ++i) unk.push_back(i);
+  for (int i = s0; i < n; ++i)
+    red[static_cast<std::size_t>(i)] = static_cast<int>(unk.size()), unk.push_back(i);
   const int nu = static_cast<int>(unk.size());
+  const int ns = 4 * kContacts;
   std::vector<double> zero(static_cast<std::size_t>(n), 0.0), res(static_cast<std::size_t>(n));
   auto eval = [&](const std::vector<double>& yy, Eigen::VectorXd& r) {
-    // Equations: v-rows (with v = v' = 0) and g rows; spin rows dropped.
-    Eigen::Map<const Eigen::VectorXd> q(yy.data(), nq);
-    Eigen::VectorXd fv = stiff * q - fg;
-    std::array<double, 8> g{};
-    for (int w = 1; w <= kWheelsets; ++w) {
-      Eigen::VectorXd f(static_cast<Eigen::Index>(vrows[0].size()));
-      if (!wheelset_terms(0.0, yy, w, f, g)) return false;
-      const auto& vr = vrows[static_cast<std::size_t>(w - 1)];
-      for (std::size_t i = 0; i < vr.size(); ++i) fv(vr[i]) -= f(static_cast<Eigen::Index>(i));
-      for (int i = 0; i < 8; ++i) r(nu - 32 + 8 * (w - 1) + i) = g[static_cast<std::size_t>(i)];
+    if (!residual(0.0, yy, zero, res)) return false;
+    for (int j = 0; j < nu; ++j) {
+      const int u = unk[static_cast<std::size_t>(j)];
+      r(j) = res[static_cast<std::size_t>(u < nq ? nq + u : u)];
     }
-    for (int i = 0; i < nu - 32; ++i) r(i) = fv(unk[static_cast<std::size_t>(i)]);
     return true;
   };
   Eigen::VectorXd r(nu), r1(nu);
-  Eigen::MatrixXd jac(nu, nu);
+  std::vector<double> values(static_cast<std::size_t>(pattern.nnz()));
   // Scales: forces ~ m g, lengths 1e-3.
   const double fscale = vehicle.body_mass(0) * cfg.vehicle.gravity;
   auto norm = [&](const Eigen::VectorXd& rr) {
-    return std::sqrt(rr.head(nu - 32).squaredNorm() / (fscale * fscale) +
-                     rr.tail(32).squaredNorm() / 1e-6);
+    return std::sqrt(rr.head(nu - ns).squaredNorm() / (fscale * fscale) +
+                     rr.tail(ns).squaredNorm() / 1e-6);
   };
   if (!eval(y_static, r))
     throw ModelError("static equilibrium: contact evaluation failed at the start");
+  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+  bool analysed = false;
+  Triplets jt;
   int it = 0;
   for (; it < 60; ++it) {
     const double r0n = norm(r);
-    for (int j = 0; j < nu; ++j) {
-      const std::size_t uj = static_cast<std::size_t>(unk[static_cast<std::size_t>(j)]);
-      const double h = 1e-7 * std::max(std::abs(y_static[uj]), 1e-3);
-      std::vector<double> yp = y_static;
-      yp[uj] += h;
-      if (!eval(yp, r1))
-        throw ModelError("static equilibrium: contact evaluation failed (Jacobian)");
-      jac.col(j) = (r1 - r) / h;
+    if (!jacobian(0.0, y_static, 0.0, values))
+      throw ModelError("static equilibrium: contact evaluation failed (Jacobian)");
+    // Reduced matrix: rows = equations of the unknowns (v-row of q_i, g rows), cols = unknowns.
+    jt.clear();
+    const auto cp = pattern.col_ptr();
+    const auto ri = pattern.row_idx();
+    for (Index col = 0; col < n; ++col) {
+      const int jc = red[static_cast<std::size_t>(col)];
+      if (jc < 0) continue;
+      for (Index k = cp[col]; k < cp[col + 1]; ++k) {
+        const Index row = ri[k];
+        int ir = -1;
+        if (row >= nq && row < 2 * nq) ir = red[static_cast<std::size_t>(row - nq)];
+        if (row >= s0) ir = red[static_cast<std::size_t>(row)];
+        if (ir >= 0) jt.emplace_back(ir, jc, values[static_cast<std::size_t>(k)]);
+      }
     }
-    const Eigen::VectorXd dz = jac.fullPivLu().solve(-r);
+    SpMat jac(nu, nu);
+    jac.setFromTriplets(jt.begin(), jt.end());
+    jac.makeCompressed();
+    if (!analysed) lu.analyzePattern(jac), analysed = true;
+    lu.factorize(jac);
+    if (lu.info() != Eigen::Success)
+      throw ModelError("static equilibrium: singular Newton matrix (" + lu.lastErrorMessage() +
+                       ")");
+    const Eigen::VectorXd dz = lu.solve(-r);
     double lam = 1.0;
     bool ok = false;
     for (int ls = 0; ls < 30 && !ok; ++ls, lam *= 0.5) {
@@ -517,6 +736,8 @@ VehicleTrackSystem::~VehicleTrackSystem() = default;
 std::size_t VehicleTrackSystem::size() const { return static_cast<std::size_t>(impl_->n); }
 int VehicleTrackSystem::num_q() const { return impl_->nq; }
 int VehicleTrackSystem::num_vehicle_dofs() const { return impl_->nv; }
+int VehicleTrackSystem::track_offset() const { return impl_->t0; }
+const TrackModel* VehicleTrackSystem::track() const { return impl_->track.get(); }
 int VehicleTrackSystem::num_modes_per_wheelset() const { return impl_->nm; }
 int VehicleTrackSystem::num_contacts() const { return kContacts; }
 int VehicleTrackSystem::modal_index(int ws, int j) const { return impl_->modal(ws, j); }
@@ -528,57 +749,95 @@ const SparsityPattern& VehicleTrackSystem::jacobian_pattern() const { return imp
 
 bool VehicleTrackSystem::residual(double t, std::span<const double> y, std::span<const double> yp,
                                   std::span<double> res) {
-  Impl& s = *impl_;
-  const int nq = s.nq;
+  return impl_->residual(t, y, yp, res);
+}
+
+bool VehicleTrackSystem::Impl::residual(double t, std::span<const double> y,
+                                        std::span<const double> yp, std::span<double> res) const {
   Eigen::Map<const Eigen::VectorXd> q(y.data(), nq), v(y.data() + nq, nq), qp(yp.data(), nq),
       vp(yp.data() + nq, nq);
   Eigen::Map<Eigen::VectorXd> rq(res.data(), nq), rv(res.data() + nq, nq);
   // Kinematics: q' - v = 0.
   rq = qp - v;
   // Dynamics: M v' + C v + K q - f_g - f_nl = 0 (Zhong et al. 2016 eq. 1; docs/coupled-model.md).
-  rv.noalias() = s.mass * vp;
-  rv.noalias() += s.damp * v;
-  rv.noalias() += s.stiff * q;
-  rv -= s.fg;
-  // Contact: f_nl on the wheelset DOFs and modes; g(t, q, s) = 0 for the contact points.
-  for (int w = 1; w <= kWheelsets; ++w) {
-    if (!s.wheelset_terms(t, y, w, s.fl[0], s.gl[0])) return false;
-    const auto& vr = s.vrows[static_cast<std::size_t>(w - 1)];
-    for (std::size_t i = 0; i < vr.size(); ++i) rv(vr[i]) -= s.fl[0](static_cast<Eigen::Index>(i));
-    for (int i = 0; i < 8; ++i)
-      res[static_cast<std::size_t>(s.s0 + 8 * (w - 1) + i)] = s.gl[0][static_cast<std::size_t>(i)];
+  rv.noalias() = mass * vp;
+  rv.noalias() += damp * v;
+  rv.noalias() += stiff * q;
+  rv -= fg;
+  // Contact: f_nl on the wheelset DOFs, modes and rail DOFs; g(t, q, s) = 0 for the points.
+  for (int c = 0; c < kContacts; ++c) {
+    fl[0].setZero();
+    if (!eval_contact(t, y, c, fl[0].data(), res.data() + s0 + 4 * c, nullptr, frl[0].data(),
+                      drl[0].data()))
+      return false;
+    const auto& vr = vrows[static_cast<std::size_t>(c / 2)];
+    for (std::size_t i = 0; i < vr.size(); ++i) rv(vr[i]) -= fl[0](static_cast<Eigen::Index>(i));
+    if (track)
+      for (int i = 0; i < kRailPointDofs; ++i)
+        rv(drl[0][static_cast<std::size_t>(i)]) -= frl[0][static_cast<std::size_t>(i)];
   }
   return true;
 }
 
-// J = dF/dy + cj dF/dy': constant linear part + forward differences on each wheelset's
-// contact block (its DOFs, modes and contact parameters), valid for the rigid track.
+// J = dF/dy + cj dF/dy': constant linear part + forward differences on each contact's block:
+// its wheelset DOFs and modes (q, v), its 4 contact parameters and, on the FE track, the
+// q and v of the 10 rail DOFs of the element under it.
 bool VehicleTrackSystem::jacobian(double t, std::span<const double> y, std::span<const double>,
                                   double cj, std::span<double> values) {
-  Impl& s = *impl_;
-  for (std::size_t i = 0; i < values.size(); ++i) values[i] = s.lin_y[i] + cj * s.lin_yp[i];
-  std::copy(y.begin(), y.end(), s.ywork.data());
-  std::span<const double> yw(s.ywork.data(), y.size());
-  for (int w = 1; w <= kWheelsets; ++w) {
-    if (!s.wheelset_terms(t, y, w, s.fl[0], s.gl[0])) return false;
-    const auto& cl = s.cols[static_cast<std::size_t>(w - 1)];
-    const auto& pos = s.pos[static_cast<std::size_t>(w - 1)];
-    const std::size_t nr = s.vrows[static_cast<std::size_t>(w - 1)].size();
-    std::size_t p = 0;
-    for (int col : cl) {
+  return impl_->jacobian(t, y, cj, values);
+}
+
+void VehicleTrackSystem::prepare_jacobian(double t, std::span<const double>) {
+  impl_->move_windows(t, false);
+}
+std::uint64_t VehicleTrackSystem::pattern_revision() const { return impl_->revision; }
+int VehicleTrackSystem::window_moves() const { return impl_->window_moves; }
+
+bool VehicleTrackSystem::Impl::jacobian(double t, std::span<const double> y, double cj,
+                                        std::span<double> values) const {
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = lin_y[i] + cj * lin_yp[i];
+  std::copy(y.begin(), y.end(), ywork.data());
+  std::span<const double> yw(ywork.data(), y.size());
+  auto add = [&](Index row, Index col, double v) {
+    if (v == 0.0) return;
+    const Index k = pattern.find(row, col);
+    if (k >= 0) values[static_cast<std::size_t>(k)] += v;
+  };
+  for (int c = 0; c < kContacts; ++c) {
+    const auto& vr = vrows[static_cast<std::size_t>(c / 2)];
+    const std::size_t nr = vr.size();
+    fl[0].setZero();
+    if (!eval_contact(t, y, c, fl[0].data(), gl[0].data(), nullptr, frl[0].data(), drl[0].data()))
+      return false;
+    auto column = [&](int col) {
       const double y0 = y[static_cast<std::size_t>(col)];
       // Absolute step 1e-8 (m, rad, m/s): far above the ~1e-10 relative jitter of the Hertz
       // eccentricity solve, far below the penetration scale 1e-5 m (truncation ~1e-4).
       const double h = 1e-8 * std::max(1.0, std::abs(y0));
-      s.ywork(col) = y0 + h;
-      const bool ok = s.wheelset_terms(t, yw, w, s.fl[1], s.gl[1]);
-      s.ywork(col) = y0;
+      ywork(col) = y0 + h;
+      fl[1].setZero();
+      const bool ok =
+          eval_contact(t, yw, c, fl[1].data(), gl[1].data(), nullptr, frl[1].data(), drl[1].data());
+      ywork(col) = y0;
       if (!ok) return false;
       for (std::size_t r = 0; r < nr; ++r)
-        values[static_cast<std::size_t>(pos[p++])] -=
-            (s.fl[1](static_cast<Eigen::Index>(r)) - s.fl[0](static_cast<Eigen::Index>(r))) / h;
-      for (std::size_t r = 0; r < 8; ++r)
-        values[static_cast<std::size_t>(pos[p++])] += (s.gl[1][r] - s.gl[0][r]) / h;
+        add(nq + vr[r], col,
+            -(fl[1](static_cast<Eigen::Index>(r)) - fl[0](static_cast<Eigen::Index>(r))) / h);
+      for (std::size_t r = 0; r < 4; ++r)
+        add(s0 + 4 * c + static_cast<Index>(r), col, (gl[1][r] - gl[0][r]) / h);
+      if (track)
+        for (std::size_t r = 0; r < kRailPointDofs; ++r)
+          add(nq + drl[0][r], col, -(frl[1][r] - frl[0][r]) / h);
+      return true;
+    };
+    for (int i : vr)
+      if (!column(i) || !column(nq + i)) return false;
+    for (int i = 0; i < 4; ++i)
+      if (!column(s0 + 4 * c + i)) return false;
+    if (track) {
+      const auto dofs = drl[0];  // the base evaluation's rail DOFs (column() overwrites drl)
+      for (int d : dofs)
+        if (!column(d) || !column(nq + d)) return false;
     }
   }
   return true;
@@ -713,10 +972,12 @@ void VehicleTrackSystem::outputs(double t, std::span<const double> y, std::span<
                      ? acc(d.index[static_cast<std::size_t>(m)])
                      : 0.0;
   }
-  const double x = s.cfg.start_position + s.x_offset[0] + s.cfg.speed * t;
-  RailOffsets ro;
-  if (s.cfg.irregularity) ro = s.cfg.irregularity->at(x);
-  out[o++] = ro.z[0], out[o++] = ro.y[0], out[o++] = ro.z[1], out[o++] = ro.y[1];
+  // Rail crown under the first wheelset: FE deflection (if any) plus irregularity.
+  for (int c = 0; c < 2; ++c) {
+    RailPose rp;
+    const bool ok = s.rail_state(t, y, c, rp, nullptr, nullptr);
+    out[o++] = ok ? rp.vertical : std::nan(""), out[o++] = ok ? rp.lateral : std::nan("");
+  }
 }
 
 std::string VehicleTrackSystem::variable_name(std::size_t i) const {
@@ -724,6 +985,7 @@ std::string VehicleTrackSystem::variable_name(std::size_t i) const {
   const int ii = static_cast<int>(i);
   auto qname = [&](int j) {
     if (j < s.nv) return s.vehicle.layout().name(j);
+    if (s.track && j >= s.t0) return "track." + s.track->layout().dof_name(j - s.t0);
     const int k = (j - s.nv) / std::max(s.nm, 1) + 1, m = (j - s.nv) % std::max(s.nm, 1) + 1;
     return "ws" + std::to_string(k) + ".mode" + std::to_string(m);
   };

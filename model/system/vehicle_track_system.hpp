@@ -9,7 +9,9 @@
 // s: 4 contact-point parameters per wheel (model/contact/contact_point.hpp), algebraic.
 // M, C, K (suspensions, body inertias, modal mass/stiffness/damping) are assembled once;
 // f_nl is the wheel-rail contact only (Hertz + creep law), f_g gravity.
-// Track: rigid rails carrying the profiles and the irregularities (TrackKind::kRigid).
+// Track: rigid rails carrying the profiles and the irregularities (TrackKind::kRigid), or the
+// FE ballasted track (model/track), whose DOFs follow the modal coordinates in q; each contact
+// then couples to the rail nodes of a window that prepare_jacobian() moves along with it.
 
 #include <memory>
 #include <span>
@@ -22,6 +24,7 @@
 namespace railflex::model {
 
 class Vehicle;
+class TrackModel;
 
 // One wheel-rail contact, as output.
 struct WheelContactState {
@@ -49,6 +52,11 @@ class VehicleTrackSystem final : public DaeSystem {
   bool has_jacobian() const override { return true; }
   bool jacobian(double t, std::span<const double> y, std::span<const double> yp, double cj,
                 std::span<double> values) override;
+  // Moves the rail-node windows (FE track) so that each wheel stays inside its window; the
+  // pattern then changes (pattern_revision() + 1) every few metres of travel.
+  void prepare_jacobian(double t, std::span<const double> y) override;
+  std::uint64_t pattern_revision() const override;
+  int window_moves() const;  // number of window moves so far (statistics)
   void variable_kinds(std::span<VariableKind> kinds) const override;
   void initial_guess(std::span<double> y0, std::span<double> yp0) const override;
 
@@ -74,8 +82,10 @@ class VehicleTrackSystem final : public DaeSystem {
   std::span<const double> static_state() const;
 
   // Sizes and layout.
-  int num_q() const;             // vehicle DOFs + modal coordinates
-  int num_vehicle_dofs() const;  // first num_vehicle_dofs() entries of q
+  int num_q() const;                // vehicle DOFs + modal coordinates + track DOFs
+  int track_offset() const;         // index in q of the first FE track DOF (num_q() if rigid)
+  const TrackModel* track() const;  // null on rigid rails
+  int num_vehicle_dofs() const;     // first num_vehicle_dofs() entries of q
   int num_modes_per_wheelset() const;
   int num_contacts() const;                       // 8 (one per wheel, w1l, w1r, ..., w4r)
   int modal_index(int wheelset, int mode) const;  // index in q of mode j (0-based) of ws k (1..4)

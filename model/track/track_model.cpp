@@ -83,7 +83,9 @@ TrackModel::TrackModel(const TrackParams& params)
   tk.reserve(2 * per_node * lay.rail_node_count());
   tc.reserve(per_node * lay.rail_node_count());
 
-  // Rails: Timoshenko bending in both planes, St Venant torsion.
+  // Rails: Timoshenko bending in both planes, St Venant torsion; optional material damping
+  // beta K_e (Rayleigh, stiffness-proportional: zeta = beta omega / 2).
+  const double beta = p.rail_loss_factor / (2.0 * M_PI * p.rail_loss_frequency);
   for (Rail r : {Rail::left, Rail::right}) {
     for (int e = 0; e < lay.rail_element_count(); ++e) {
       auto d = [&](int node, RailDof dof) { return lay.rail_dof(r, e + node, dof); };
@@ -98,6 +100,11 @@ TrackModel::TrackModel(const TrackParams& params)
       add_block<4>(tm, lat, ml);
       add_block<2>(tk, tor, kt);
       add_block<2>(tm, tor, mt);
+      if (beta > 0.0) {
+        add_block<4>(tc, vert, (beta * kv).eval());
+        add_block<4>(tc, lat, (beta * kl).eval());
+        add_block<2>(tc, tor, (beta * kt).eval());
+      }
     }
   }
 

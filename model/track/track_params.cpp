@@ -44,7 +44,12 @@ void validate(const TrackParams& p) {
   positive(r.shear_coefficient_vertical, "rail.shear_coefficient_vertical", "a shear coefficient");
   positive(r.shear_coefficient_lateral, "rail.shear_coefficient_lateral", "a shear coefficient");
   non_negative(r.centroid_height, "rail.centroid_height", "a height in m");
+  non_negative(r.height, "rail.height", "a rail height in m");
+  if (r.height > 0.0 && r.height <= r.centroid_height)
+    throw InputError("rail.height must exceed rail.centroid_height (the axis lies inside the rail)");
   positive(p.rail_half_spacing, "rail.half_spacing", "a lateral distance in m");
+  non_negative(p.rail_loss_factor, "rail.loss_factor", "a loss factor");
+  positive(p.rail_loss_frequency, "rail.loss_frequency", "a frequency in Hz");
   positive(p.sleeper_spacing, "sleeper.spacing", "a sleeper spacing in m");
   if (p.elements_per_bay < 1)
     throw InputError(

@@ -31,6 +31,9 @@ struct RailSection {
   double shear_coefficient_vertical = 0.0;  // Timoshenko kappa [-]
   double shear_coefficient_lateral = 0.0;   // Timoshenko kappa [-]
   double centroid_height = 0.0;             // centroid above the rail foot (pad plane) [m]
+  // Rail height, foot to crown [m]: the contact (on the crown) acts height - centroid_height
+  // above the rail axis. Optional (0) for track-only studies; the coupled model needs it.
+  double height = 0.0;
 };
 
 // Graded damping zone at each end: dashpots to ground on the rail, c(d) =
@@ -45,6 +48,10 @@ struct TrackParams {
   std::string name;
   RailSection rail;
   double rail_half_spacing = 0.0;  // lateral distance of each rail axis from the centre [m]
+  // Rail material damping as stiffness-proportional (Rayleigh) damping of the rail elements,
+  // C_e = eta / (2 pi f_ref) K_e: modal damping ratio eta/2 at f_ref, rising with frequency.
+  double rail_loss_factor = 0.0;        // eta [-]; 0 = undamped rail
+  double rail_loss_frequency = 1000.0;  // f_ref [Hz]
 
   double sleeper_spacing = 0.0;  // bay length [m]
   int elements_per_bay = 3;      // rail elements between sleepers
@@ -57,7 +64,7 @@ struct TrackParams {
   double sleeper_mass = 0.0;          // whole sleeper [kg]
   double sleeper_roll_inertia = 0.0;  // about the track axis x [kg m^2]
 
-  double ballast_mass = 0.0;              // one block under each rail seat [kg]
+  double ballast_mass = 0.0;             // one block under each rail seat [kg]
   TrackSpring ballast_vertical;          // sleeper seat to block
   TrackSpring ballast_shear;             // block to longitudinally adjacent block
   TrackSpring ballast_shear_transverse;  // block to the block under the other rail

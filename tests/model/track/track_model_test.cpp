@@ -506,3 +506,30 @@ TEST_CASE("track: dh/dx is the x-derivative of the interpolation") {
   };
   CHECK_THAT(gamma(a), WithinAbs(gamma(b), 1e-12));  // round-off
 }
+
+TEST_CASE("rail material damping is beta times the rail stiffness", "[track][damping]") {
+  // C(eta) - C(0) = eta / (2 pi f_ref) K_rail, and K_rail = K(2E) - K(E) because the
+  // Timoshenko and torsion element matrices are linear in E at fixed nu (supports do not
+  // depend on E): an independent route to the rail-only stiffness.
+  TrackParams p = preset({"sleeper.count=12", "ends.damping_zone_length=1.0"});
+  const TrackModel undamped(p);
+  p.rail_loss_factor = 0.02;  // Thompson (2009), Railway Noise and Vibration, ch. 3: ~0.02
+  p.rail_loss_frequency = 1000.0;
+  const TrackModel damped(p);
+  TrackParams stiff = preset({"sleeper.count=12", "ends.damping_zone_length=1.0"});
+  stiff.rail.youngs_modulus *= 2.0;
+  const TrackModel doubled(stiff);
+  const double beta = 0.02 / (2.0 * std::numbers::pi * 1000.0);
+  const Eigen::MatrixXd dc =
+      Eigen::MatrixXd(damped.damping()) - Eigen::MatrixXd(undamped.damping());
+  const Eigen::MatrixXd krail =
+      Eigen::MatrixXd(doubled.stiffness()) - Eigen::MatrixXd(undamped.stiffness());
+  REQUIRE(krail.norm() > 0.0);
+  // Round-off of sums of ~1e8..1e10 entries: 1e-9 of the norm.
+  CHECK((dc - beta * krail).norm() < 1e-9 * (beta * krail).norm());
+  // Rigid vertical translation of the whole track: no rail strain, no rail damping force.
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(damped.size());
+  for (int i = 0; i < damped.layout().rail_node_count(); ++i)
+    for (Rail r : {Rail::left, Rail::right}) u(damped.layout().rail_dof(r, i, RailDof::z)) = 1.0;
+  CHECK((dc * u).norm() < 1e-9 * (beta * krail).norm());
+}
