@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/track_file.hpp"
 #include "io/vehicle_file.hpp"
 #include "model/dae/dae_system.hpp"
 #include "model/profiles/standard_profiles.hpp"
@@ -54,6 +55,22 @@ inline double jacobian_error(model::DaeSystem& sys, double t, std::vector<double
     }
   }
   return worst;
+}
+
+// The Manchester vehicle on the FE ballasted track of cases/tracks/zhai-ballasted-0.6.toml,
+// shortened to `sleepers` bays (end zones of 20 m keep the ends non-reflecting; shorter ones
+// suit tests that do not look at waves); the vehicle
+// centre starts in the middle of the track.
+inline model::SystemConfig fe_track_config(int sleepers = 110, double speed = 83.333,
+                                           double end_zone = 20.0) {
+  model::SystemConfig c = rigid_track_config(speed);
+  c.track.kind = model::TrackKind::kFlexible;
+  c.track.params = io::read_track_file(std::string(RAILFLEX_SOURCE_DIR) +
+                                       "/cases/tracks/zhai-ballasted-0.6.toml");
+  c.track.params.sleeper_count = sleepers;
+  c.track.params.ends.length = end_zone;
+  c.start_position = 0.5 * (sleepers + 1) * c.track.params.sleeper_spacing;
+  return c;
 }
 
 }  // namespace railflex::test
