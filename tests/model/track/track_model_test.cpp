@@ -23,8 +23,12 @@ namespace {
 
 const char* kPreset = RAILFLEX_SOURCE_DIR "/cases/tracks/zhai-ballasted-0.6.toml";
 
+// The preset without its (chosen) rail material damping: the tests below check Zhai's model
+// as published, whose rail is undamped; the damping has its own test.
 TrackParams preset(const std::vector<std::string>& overrides = {}) {
-  return railflex::io::read_track_file(kPreset, overrides);
+  std::vector<std::string> o{"rail.loss_factor=0.0"};
+  o.insert(o.end(), overrides.begin(), overrides.end());
+  return railflex::io::read_track_file(kPreset, o);
 }
 
 // First-branch simply supported Timoshenko frequency of a span L (Hz), from
