@@ -5,7 +5,7 @@ foreach(src IN LISTS bench_srcs)
   get_filename_component(name ${src} NAME_WE)
   add_executable(railflex_bench_${name} ${src})
   target_link_libraries(railflex_bench_${name} PRIVATE railflex_model railflex_io
-    railflex_solvers railflex_warnings fmt::fmt)
+    railflex_solvers railflex_run railflex_warnings fmt::fmt)
   target_compile_definitions(railflex_bench_${name} PRIVATE
     RAILFLEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

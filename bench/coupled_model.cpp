@@ -1,65 +1,70 @@
-// Wall seconds per simulated second of the coupled model (issue 7), with the breakdown
-// residual / Jacobian / factorisation / solve from SolverStatistics.
-// Usage: railflex_bench_coupled_model [t_end=0.05]
-// CURRENT LIMITS (printed): rigid track only (the FE track is not coupled yet). Excitation: a
-// harmonic vertical irregularity (0.18 m, 0.01 mm, paper IRR-II) so that the contacts work.
-#include <chrono>
+// Wall seconds per simulated second of the coupled model (issue 7) on the paper's sleeper
+// case (cases/paper/sleeper-300-model{1,4}.toml: CRH380A-type vehicle, FE ballasted track of
+// 320 sleepers (192.6 m, long enough for 1 s at 300 km/h), 300 km/h, IDA at the case's rtol 1e-5),
+// and on rigid rails for comparison, with the breakdown residual / Jacobian / factorisation /
+// linear solve / rest from SolverStatistics. The first 10 ms (start transient) are excluded from
+// the rate. Usage: railflex_bench_coupled_model [t_end=0.05]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
-#include "io/vehicle_file.hpp"
-#include "io/wheelset_file.hpp"
-#include "model/excitation/harmonic.hpp"
-#include "model/profiles/standard_profiles.hpp"
+#include "io/run_case.hpp"
 #include "model/system/vehicle_track_system.hpp"
-#include "model/wheelset/modes.hpp"
+#include "run/system_factory.hpp"
 #include "solvers/ida_integrator.hpp"
 
 using namespace railflex;
 
-static void run(const char* label, const model::SystemConfig& cfg, double t_end) {
-  const auto t0 = std::chrono::steady_clock::now();
-  model::VehicleTrackSystem sys(cfg);
-  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  solvers::IntegratorOptions opt;
-  opt.rtol = 1e-5, opt.atol = 1e-9;
-  solvers::IdaIntegrator ida(opt);
+static solvers::SolverStatistics solve(const io::RunCase& c, double t_end, std::size_t& n,
+                                       int& track_dofs, int& moves) {
+  auto sys = run::make_system(c);
+  const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(sys.get());
+  solvers::IdaIntegrator ida(run::integrator_options(c.solver, *sys));
   solvers::SolveRequest req;
   req.t_end = t_end;
-  const auto res = ida.solve(sys, req);
-  const auto& s = res.stats;
+  const auto res = ida.solve(*sys, req);
+  n = sys->size();
+  track_dofs = vts ? vts->num_q() - vts->track_offset() : 0;
+  moves = vts ? vts->window_moves() : 0;
+  return res.stats;
+}
+
+static void bench_case(const char* label, const char* file, double t_end) {
+  const double t_skip = 0.01;
+  // The issue's benchmark track: long enough for 1 s at 300 km/h (83 m of travel + the vehicle's
+  // 20 m + two 20 m end zones + margins): 320 sleepers, 192.6 m of rail.
+  std::vector<std::string> sets;
+  if (std::string(file).starts_with("paper/")) sets.push_back("track.sleeper.count=320");
+  const auto c =
+      io::load_run_case(std::string(RAILFLEX_SOURCE_DIR) + "/cases/" + file, sets, t_end);
+  std::size_t n = 0;
+  int nt = 0, moves = 0;
+  // The rate over [t_skip, t_end]: a run to t_end minus a run to t_skip (same start).
+  const auto a = solve(c, t_skip, n, nt, moves);
+  const auto b = solve(c, t_end, n, nt, moves);
+  const double span = t_end - t_skip, wall = b.wall_s - a.wall_s;
+  const long steps = b.steps - a.steps;
+  const double res = b.residual_s - a.residual_s, jac = b.jacobian_s - a.jacobian_s,
+               fac = b.setup_s - a.setup_s, sol = b.solve_s - a.solve_s;
   std::printf(
-      "%s: n = %zu, setup %.2f s, simulated %.3f s, wall %.2f s -> %.1f wall s per simulated s\n",
-      label, sys.size(), setup, t_end, s.wall_s, s.wall_s / t_end);
-  std::printf("  steps %ld, residuals %ld (+%ld FD), Jacobians %ld, factorisations %ld\n", s.steps,
-              s.residual_evals, s.fd_residual_evals, s.jacobian_evals, s.linear_setups);
-  std::printf("  breakdown: residual %.3f s, Jacobian %.3f s, factorisation %.3f s, solve %.3f s\n",
-              s.residual_s, s.jacobian_s, s.setup_s, s.solve_s);
+      "%s: n = %zu (track DOFs %d), simulated %.3f..%.3f s: wall %.2f s -> %.0f wall s "
+      "per simulated s (%.2f ms per step, mean step %.2f us)\n",
+      label, n, nt, t_skip, t_end, wall, wall / span, 1e3 * wall / static_cast<double>(steps),
+      1e6 * span / static_cast<double>(steps));
+  std::printf("  steps %ld, residuals %ld, Jacobians %ld, factorisations %ld, window moves %d\n",
+              steps, b.residual_evals - a.residual_evals, b.jacobian_evals - a.jacobian_evals,
+              b.linear_setups - a.linear_setups, moves);
+  std::printf(
+      "  breakdown [s]: residual %.2f, Jacobian %.2f, factorisation %.2f, linear solve "
+      "%.2f, IDA vector work + roots %.2f\n",
+      res, jac, fac, sol, wall - res - jac - fac - sol);
 }
 
 int main(int argc, char** argv) {
   const double t_end = argc > 1 ? std::atof(argv[1]) : 0.05;
-  model::SystemConfig cfg;
-  cfg.vehicle =
-      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
-  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
-  cfg.wheel_profile = model::s1002_wheel();
-  cfg.rail_profile = model::rail_60e1(cfg.geometry.inclination);
-  cfg.speed = 300.0 / 3.6;
-  model::HarmonicParams hp;
-  hp.wavelength = 0.18, hp.amplitude = 1e-5, hp.x_start = 0.0, hp.fade_in = 0.36;
-  cfg.start_position = 20.0;
-  cfg.irregularity = std::make_shared<model::HarmonicIrregularity>(hp);
-  std::printf("coupled model benchmark, CRH380A-type vehicle, 300 km/h, rtol 1e-5, RIGID track\n");
-  std::printf(
-      "(the FE track is not coupled yet: the issue's 3-D track figure is NOT measured here)\n");
-  run("Model I", cfg, t_end);
-  const auto wc =
-      io::load_wheelset_case(std::string(RAILFLEX_SOURCE_DIR) + "/cases/wheelsets/crh380a.toml");
-  const auto modes = model::wheelset::compute_wheelset_modes(wc.geometry, wc.material, wc.options);
-  cfg.wheelset.model = model::WheelsetModel::kFull;
-  cfg.wheelset.modal = modes.data;
-  run("Model IV (all bending + umbrella modes of cases/wheelsets/crh380a.toml)", cfg, t_end);
+  std::printf("coupled model benchmark: paper sleeper case, 300 km/h, IDA rtol 1e-5\n");
+  bench_case("FE track, Model I", "paper/sleeper-300-model1.toml", t_end);
+  bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end);
+  bench_case("rigid rails, Model IV, IRR-I", "examples/rigid-irr1-300-model4.toml", t_end);
   return 0;
 }

@@ -79,7 +79,7 @@ int run(const RunOptions& o) {
   d.solver_name = c.solver.name;
   d.resolved_case_toml = c.resolved_toml;
   d.channel_units = rr::channel_units(*system);
-  d.spectrum_channels = {"w1l_normal_force", "w1l_lateral_force"};
+  d.spectrum_channels = {"w1l_normal_force", "w1l_vertical_force", "w1l_lateral_force"};
   d.progress = o.quiet ? nullptr : &std::cerr;
   const auto r = rr::run_simulation(*system, ida, d);
   if (!r.ok) {

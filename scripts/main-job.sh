@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Main job (for now): the S1002 / 60E1 contact-geometry study.
-# Installs missing Debian packages, builds the release preset, runs
-# `railflex contact` for S1002 on 60E1 (1:40, gauge 1435, flange-back 1360,
-# r0 0.46) and plots Δr(y), the contact angles and the contact positions into
-# out/contact/s1002-60e1.png. Usage: bash scripts/main-job.sh
+# Main job: the paper's sleeper-excitation study (Models I and IV at 300 km/h on the FE
+# track, out/sleeper/sleeper-300.png), preceded by the S1002 / 60E1 contact-geometry study.
+# Installs missing Debian packages, builds the release preset, runs `railflex contact` for
+# S1002 on 60E1 (1:40, gauge 1435, flange-back 1360, r0 0.46) with its plot
+# (out/contact/s1002-60e1.png), then scripts/sleeper-study.sh. Usage: bash scripts/main-job.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,4 +20,9 @@ mkdir -p out/contact
   | tee -a out/contact/s1002-60e1-summary.txt
 /usr/bin/python3 scripts/plot_contact.py out/contact/s1002-60e1.csv out/contact/s1002-60e1.png \
   --title "S1002 on 60E1, 1:40, gauge 1435 mm, flange-back 1360 mm, r0 0.46 m"
-echo "main job: results in out/contact/ (s1002-60e1.csv, s1002-60e1.png, s1002-60e1-summary.txt)"
+echo "contact study: results in out/contact/ (s1002-60e1.csv, s1002-60e1.png, s1002-60e1-summary.txt)"
+
+# The paper's sleeper-excitation study (Zhong et al. 2016 §3.1): Models I and IV at 300 km/h on the
+# FE ballasted track, 0.7 s each (about 5-10 min per model on 2 cores) -> out/sleeper/sleeper-300.png
+bash scripts/sleeper-study.sh
+echo "main job: results in out/contact/ and out/sleeper/"

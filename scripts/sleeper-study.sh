@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sleeper-excitation study (Zhong et al. 2016 §3.1): Models I and IV at 300 km/h on the FE
 # track, then the first wheel's forces and spectra with V/0.6 and the bending frequencies
-# marked (out/sleeper/sleeper-300.png). Needs a built release preset (scripts/main-job.sh) and
-# the FE track in model::VehicleTrackSystem. Usage: bash scripts/sleeper-study.sh
+# marked (out/sleeper/sleeper-300.png). Needs a built release preset (scripts/main-job.sh).
+# Usage: bash scripts/sleeper-study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p out/sleeper

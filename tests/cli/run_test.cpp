@@ -58,3 +58,26 @@ TEST_CASE("railflex run: bad input exits 2 and writes nothing", "[cli][run]") {
   CHECK(r.code == 2);
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("railflex run: the paper's sleeper case peaks at V/0.6", "[.][slow][cli][run]") {
+  // Zhong et al. 2016 §3.1: with no irregularity the discrete sleepers excite the wheel-rail
+  // force at f_s = V / 0.6 m = 138.9 Hz (the paper reads 138 Hz). 0.5 s analysed -> 2 Hz bins.
+  const fs::path out = scratch_dir() / "sleeper-model1";
+  const Run r = run("run " + kCase + " --out " + out.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(out / "summary.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  // The first peak listed for the first wheel's vertical force is the dominant one (the driver
+  // lists them by descending amplitude).
+  const auto key = text.find("\"w1l_vertical_force\"", text.find("\"spectral_peaks\""));
+  REQUIRE(key != std::string::npos);
+  const auto f = text.find("\"frequency_hz\"", key);
+  REQUIRE(f != std::string::npos);
+  const double peak = std::stod(text.substr(text.find(':', f) + 1));
+  const double fs_hz = (300.0 / 3.6) / 0.6;
+  // Within the frequency resolution 1 / 0.5 s = 2 Hz (issue 7).
+  CHECK(std::abs(peak - fs_hz) <= 2.0);
+}
