@@ -28,7 +28,7 @@ struct Reader {
     return v;
   }
   model::TrackSpring spring(std::string_view k, std::string_view c, std::string_view kwhat,
-                             std::string_view cwhat) const {
+                            std::string_view cwhat) const {
     return {non_negative(k, kwhat), non_negative(c, cwhat)};
   }
   int count(std::string_view key, int min, std::string_view what) const {
@@ -95,6 +95,14 @@ model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
   const Reader rr{rail};
   p.rail_half_spacing = rr.positive("half_spacing", "a lateral distance in m");
   p.rail_loss_factor = rail.number_or("loss_factor", 0.0);
+  const std::string beam = rail.string_or("beam", "timoshenko");
+  if (beam == "euler-bernoulli")
+    p.rail_beam = model::TrackParams::Beam::kEulerBernoulli;
+  else if (beam != "timoshenko")
+    throw InputError(
+        fmt::format("{}: rail.beam = \"{}\": expected \"timoshenko\" or "
+                    "\"euler-bernoulli\"",
+                    rail.where("beam"), beam));
   p.rail_loss_frequency = rail.number_or("loss_frequency", 1000.0);
 
   const Reader sl{root.table("sleeper")};

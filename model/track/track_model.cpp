@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <utility>
 
 #include "model/track/timoshenko_element.hpp"
@@ -67,7 +68,13 @@ TrackModel::TrackModel(const TrackParams& params)
   const TrackLayout& lay = layout_;
   const int n = lay.size();
 
-  const BeamPlane pv = vertical_plane(p.rail), pl = lateral_plane(p.rail);
+  BeamPlane pv = vertical_plane(p.rail), pl = lateral_plane(p.rail);
+  if (p.rail_beam == TrackParams::Beam::kEulerBernoulli) {
+    // Shear-rigid (Phi = 12 EI / (kGA L^2) = 0: the IIE element is the Hermite cubic) and
+    // without rotary inertia.
+    pv.kga = pl.kga = std::numeric_limits<double>::infinity();
+    pv.rho_i = pl.rho_i = 0.0;
+  }
   m_->phi_vertical = shear_parameter(pv, le);
   m_->phi_lateral = shear_parameter(pl, le);
   const Eigen::Matrix4d kv = timoshenko_stiffness(pv, le), mv = timoshenko_mass(pv, le);

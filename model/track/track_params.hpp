@@ -50,6 +50,10 @@ struct TrackParams {
   double rail_half_spacing = 0.0;  // lateral distance of each rail axis from the centre [m]
   // Rail material damping as stiffness-proportional (Rayleigh) damping of the rail elements,
   // C_e = eta / (2 pi f_ref) K_e: modal damping ratio eta/2 at f_ref, rising with frequency.
+  // Rail bending theory: Timoshenko (shear deformation and rotary inertia, the default) or
+  // Euler-Bernoulli (shear-rigid, no rotary inertia; Zhai's classic vehicle-track model).
+  enum class Beam { kTimoshenko, kEulerBernoulli };
+  Beam rail_beam = Beam::kTimoshenko;
   double rail_loss_factor = 0.0;        // eta [-]; 0 = undamped rail
   double rail_loss_frequency = 1000.0;  // f_ref [Hz]
 

@@ -82,8 +82,8 @@ TEST_CASE("track: rail on dense supports matches a beam on a Winkler foundation"
                                ov("subgrade.kz", base.subgrade.k * scale),
                                "ballast.shear_k=0.0",
                                "ends.damping_zone_length=1.0"};
-    // Euler-Bernoulli limit: a very large shear coefficient makes Phi ~ 1e-7.
-    if (!shear) o.push_back("rail.shear_coefficient_vertical=1e5");
+    // The Euler-Bernoulli rail option (Phi = 0, no rotary inertia).
+    if (!shear) o.push_back("rail.beam=euler-bernoulli");
     const TrackModel t(preset(o));
     Eigen::VectorXd f = Eigen::VectorXd::Zero(t.size());
     const double xc = central_sleeper_x(t);
