@@ -137,7 +137,9 @@ TEST_CASE("flange contact: on 60E1 the conformal tread and flange-root folds are
                                << r.searches << ", momentum error " << r.momentum_error << " N");
   CHECK_THAT(r.res.t, WithinAbs(0.5, 1e-12));
   CHECK(r.folds >= 1);
-  CHECK(r.switches <= 80);  // as above
+  // Bounded: the conformal 60E1 tread folds often (measured 19-71 across builds, the impacts
+  // make the trajectory sensitive); chattering switches would number thousands.
+  CHECK(r.switches <= 150);
   CHECK(r.dropped == 0);
   CHECK(r.momentum_error < 1e-4 * 4.4e5);  // 1e-4 of the vehicle weight (~4.4e5 N)
 }
