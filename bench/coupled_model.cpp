@@ -33,7 +33,7 @@ static void bench_case(const char* label, const char* file, double t_end) {
   const double t_skip = 0.01;
   // The benchmark track: long enough for 1 s at 300 km/h (83 m of travel + the vehicle's
   // 20 m + two 20 m end zones + margins): 320 sleepers, 192.6 m of rail.
-  std::vector<std::string> sets;
+  std::vector<std::string> sets{"run.transient=0.001"};
   if (std::string(file).starts_with("paper/")) sets.push_back("track.sleeper.count=320");
   const auto c =
       io::load_run_case(std::string(RAILFLEX_SOURCE_DIR) + "/cases/" + file, sets, t_end);
