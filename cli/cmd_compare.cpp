@@ -6,22 +6,29 @@
 //       [--steps 1e-3,5e-4,...] [--reference ida:1e-10] [--channel NAME]
 //       [--t-end S] [--outputs N] [--masses N] [--rho-inf R] [--out DIR] [--no-cache]
 //
+//   railflex compare <case.toml> [--set key=value ...] [--t-end T] [--transient T]
+//       [--solvers ...] [--tolerances ...] [--steps ...] [--reference ida:1e-10]
+//       [--channel w1l_normal_force] [--out DIR] [--no-cache]
+//
 // Writes DIR/compare.csv (atomically) and caches the reference in DIR/cache/.
-// A coupled case file (`railflex compare case.toml`) needs issue 7's model; the
-// positional argument is accepted and rejected with that message until then: the
-// only missing piece is a CompareSpec::make_system built from the case.
+// A case file is loaded and built exactly as `railflex run` does (io/run_case.hpp,
+// run/system_factory.hpp); the common output grid is the case's run.sample_rate
+// over (t0 + transient, t_end].
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "model/dae/benchmarks/bari_wheelset.hpp"
 #include "model/dae/benchmarks/mass_spring_chain.hpp"
 #include "model/dae/benchmarks/wheel_on_wavy_rail.hpp"
+#include "run/system_factory.hpp"
 #include "solvers/integrator_factory.hpp"
 #include "solvers/work_precision.hpp"
 
@@ -33,11 +40,13 @@ namespace bm = railflex::model::benchmarks;
 
 struct Options {
   std::string case_file;
+  std::vector<std::string> set;
+  double transient = -1.0;  // < 0: the case's run.transient when shorter than half the run
   std::string problem;
   std::string solvers = "ida,cvode,dopri5,rk4,zhai,genalpha";
   std::string tolerances = "1e-3,1e-4,1e-5,1e-6,1e-7,1e-8";
   std::string steps;
-  std::string reference = "ida:1e-12";
+  std::string reference;  // default ida:1e-12 (problems), ida:1e-10 (case files)
   std::string channel;
   double t_end = 0.0;
   int outputs = 200;
@@ -76,16 +85,66 @@ std::vector<double> positive_list(const std::string& s, const char* option) {
   return v;
 }
 
+// Issue spelling "wheel<k>.<quantity>" (wheels 1..8 = w1l, w1r, ..., w4r) -> "w<j><l|r>_<quantity>".
+std::string channel_alias(const std::string& name) {
+  if (name.rfind("wheel", 0) != 0) return name;
+  const auto dot = name.find('.');
+  if (dot == std::string::npos || dot == 5) return name;
+  int k = 0;
+  for (std::size_t i = 5; i < dot; ++i) {
+    if (name[i] < '0' || name[i] > '9') return name;
+    k = 10 * k + (name[i] - '0');
+  }
+  if (k < 1 || k > 8) return name;
+  return fmt::format("w{}{}_{}", (k + 1) / 2, k % 2 == 1 ? 'l' : 'r', name.substr(dot + 1));
+}
+
 int run(const Options& o) {
-  if (!o.case_file.empty())
-    throw InputError(fmt::format(
-        "compare {}: coupled vehicle-track case files need the coupled model (issue 7), which "
-        "does not exist yet; use --problem oscillator|chain|wheel-on-wavy-rail|bari-wheelset",
-        o.case_file));
   solvers::CompareSpec spec;
   double t_end = 0.0;
   std::string channel;
-  if (o.problem == "oscillator") {
+  double t0 = 0.0, transient = 0.0;
+  int outputs = o.outputs;
+  std::string reference = o.reference.empty() ? "ida:1e-12" : o.reference;
+  if (!o.case_file.empty() && !o.problem.empty())
+    throw InputError("railflex compare: give either a case file or --problem, not both");
+  if (o.case_file.empty() && !o.set.empty())
+    throw InputError("option --set: applies to a case file only (railflex compare CASE --set ...)");
+  if (!o.case_file.empty()) {
+    std::optional<double> case_t_end;
+    if (o.t_end != 0.0) {
+      if (!(o.t_end > 0) || !std::isfinite(o.t_end))
+        throw InputError(
+            fmt::format("option --t-end: expected a positive number, got {}", o.t_end));
+      case_t_end = o.t_end;
+    }
+    // The error skips the case's transient when it is at most half the run (else none).
+    const double case_transient = railflex::io::load_run_case(o.case_file, o.set).run.transient;
+    const double run_length = case_t_end ? *case_t_end
+                                         : railflex::io::load_run_case(o.case_file, o.set).run.t_end;
+    transient = o.transient >= 0.0                        ? o.transient
+                : case_transient <= 0.5 * run_length ? case_transient
+                                                          : 0.0;
+    if (!(transient < run_length))
+      throw InputError(fmt::format("option --transient: {} s must be shorter than the run ({} s)",
+                                   transient, run_length));
+    auto set = o.set;
+    set.push_back(fmt::format("run.transient={:.17g}", transient));
+    const auto c = railflex::io::load_run_case(o.case_file, set, case_t_end);
+    const auto maker = railflex::run::system_maker(c);
+    spec.make_system_for = maker;
+    spec.make_system = [maker] { return maker("ida"); };
+    const auto probe = maker("ida");
+    t0 = probe->initial_time();
+    t_end = t0 + c.run.t_end;
+    outputs = static_cast<int>(std::floor((c.run.t_end - transient) * c.run.sample_rate + 1e-9));
+    channel = "w1l_normal_force";
+    spec.case_key = "case=" + c.resolved_toml;
+    spec.base_options = railflex::run::integrator_options(c.solver);
+    spec.base_options.max_step = 0.0;  // the setting alone controls the step
+    spec.atol_ratio = c.solver.atol / c.solver.rtol;
+    if (o.reference.empty()) reference = "ida:1e-10";
+  } else if (o.problem == "oscillator") {
     spec.make_system = [] { return std::make_unique<bm::MassSpringChain>(1); };
     t_end = 3.0;
     channel = "x1";
@@ -107,18 +166,18 @@ int run(const Options& o) {
   } else {
     throw InputError(fmt::format(
         "option --problem: unknown problem '{}': expected oscillator, chain, wheel-on-wavy-rail "
-        "or bari-wheelset (or a case file once issue 7 lands)",
+        "or bari-wheelset, or give a case file",
         o.problem));
   }
-  if (o.t_end > 0) t_end = o.t_end;
-  if (!(t_end > 0) || !std::isfinite(t_end))
+  if (o.case_file.empty() && o.t_end != 0.0) t_end = o.t_end;
+  if (!(t_end > t0) || !std::isfinite(t_end))
     throw InputError(fmt::format("option --t-end: expected a positive number, got {}", o.t_end));
-  if (o.outputs < 2 || o.outputs > 10'000'000)
-    throw InputError(fmt::format("option --outputs: expected 2..1e7, got {}", o.outputs));
+  if (outputs < 2 || outputs > 10'000'000)
+    throw InputError(fmt::format("option --outputs: expected 2..1e7, got {}", outputs));
   if (!(o.rho_inf >= 0 && o.rho_inf <= 1))
     throw InputError(fmt::format("option --rho-inf: expected 0 <= rho <= 1, got {}", o.rho_inf));
-  spec.case_key = fmt::format("problem={};masses={}", o.problem, o.masses);
-  spec.channel = o.channel.empty() ? channel : o.channel;
+  if (o.case_file.empty()) spec.case_key = fmt::format("problem={};masses={}", o.problem, o.masses);
+  spec.channel = o.channel.empty() ? channel : channel_alias(o.channel);
   if (spec.channel.empty()) {
     const auto names = spec.make_system()->output_names();
     if (names.empty()) throw InputError("option --channel: the problem has no output channels");
@@ -126,8 +185,9 @@ int run(const Options& o) {
   }
   solvers::find_channel(*spec.make_system(), spec.channel);  // validates the name
   spec.t_end = t_end;
-  for (int k = 1; k <= o.outputs; ++k)
-    spec.output_times.push_back(t_end * static_cast<double>(k) / o.outputs);
+  const double t_first = t0 + transient;
+  for (int k = 1; k <= outputs; ++k)
+    spec.output_times.push_back(t_first + (t_end - t_first) * static_cast<double>(k) / outputs);
   spec.solvers = split(o.solvers);
   if (spec.solvers.empty()) throw InputError("option --solvers: expected at least one solver");
   for (const auto& s : spec.solvers)
@@ -138,14 +198,16 @@ int run(const Options& o) {
   spec.steps = positive_list(o.steps, "--steps");
   if (o.steps.empty()) {
     // Default steps: t_end / 100 ... t_end / 12800.
-    for (int k = 0; k < 8; ++k) spec.steps.push_back(t_end / (100.0 * std::pow(2.0, k)));
+    for (int k = 0; k < 8; ++k)
+      spec.steps.push_back((t_end - t0) / (100.0 * std::pow(2.0, k)));
   }
-  const auto colon = o.reference.find(':');
-  if (colon == std::string::npos || !solvers::is_integrator_name(o.reference.substr(0, colon)))
+  const auto colon = reference.find(':');
+  if (colon == std::string::npos || !solvers::is_integrator_name(reference.substr(0, colon)) ||
+      positive_list(reference.substr(colon + 1), "--reference").size() != 1)
     throw InputError(fmt::format(
-        "option --reference: expected SOLVER:TOL such as ida:1e-10, got '{}'", o.reference));
-  spec.reference_solver = o.reference.substr(0, colon);
-  spec.reference_tol = positive_list(o.reference.substr(colon + 1), "--reference").at(0);
+        "option --reference: expected SOLVER:TOL such as ida:1e-10, got '{}'", reference));
+  spec.reference_solver = reference.substr(0, colon);
+  spec.reference_tol = positive_list(reference.substr(colon + 1), "--reference").at(0);
   spec.base_options.rho_inf = o.rho_inf;
   spec.base_options.max_steps = 5'000'000;
   const std::filesystem::path out(o.out);
@@ -153,9 +215,9 @@ int run(const Options& o) {
   if (!o.no_cache) spec.cache_dir = out / "cache";
 
   const auto ref = solvers::compute_reference(spec);
-  fmt::print("reference: {} at {:g}, channel '{}', {} outputs to t = {:g} s ({})\n",
+  fmt::print("reference: {} at {:g}, channel '{}', {} outputs on ({:g}, {:g}] s ({})\n",
              spec.reference_solver, spec.reference_tol, spec.channel, spec.output_times.size(),
-             spec.t_end,
+             t_first, spec.t_end,
              ref.from_cache ? fmt::format("cached {}", ref.file.string())
                             : fmt::format("computed in {:.3f} s", ref.cpu_s));
   fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11}\n", "solver", "setting",
@@ -174,7 +236,12 @@ int run(const Options& o) {
 const bool registered = railflex::cli::register_command(
     "compare", "Work-precision comparison of integrators (compare.csv)", [](CLI::App& app) {
       auto o = std::make_shared<Options>();
-      app.add_option("case", o->case_file, "coupled case file (needs issue 7; use --problem)");
+      app.add_option("case", o->case_file, "coupled vehicle-track case file (as railflex run)");
+      app.add_option("--set", o->set, "override a case key: key=value (repeatable)")
+          ->allow_extra_args(false);
+      app.add_option("--transient", o->transient,
+                     "start excluded from the error [s] (case files; default: the case's "
+                     "run.transient if at most half the run, else 0)");
       app.add_option("--problem", o->problem,
                      "built-in problem: oscillator, chain, wheel-on-wavy-rail, bari-wheelset");
       app.add_option("--solvers", o->solvers, "comma-separated solver names")
@@ -182,9 +249,11 @@ const bool registered = railflex::cli::register_command(
       app.add_option("--tolerances", o->tolerances, "settings of adaptive solvers (rtol = atol)")
           ->capture_default_str();
       app.add_option("--steps", o->steps, "settings of fixed-step solvers [s]");
-      app.add_option("--reference", o->reference, "reference SOLVER:TOL")->capture_default_str();
+      app.add_option("--reference", o->reference,
+                     "reference SOLVER:TOL (default ida:1e-12; case files ida:1e-10)");
       app.add_option("--channel", o->channel, "output channel compared");
-      app.add_option("--t-end", o->t_end, "end time [s] (default: the problem's)");
+      app.add_option("--t-end", o->t_end,
+                     "simulated time [s] (default: the problem's; case files: run.t_end)");
       app.add_option("--outputs", o->outputs, "number of common output times")
           ->capture_default_str();
       app.add_option("--masses", o->masses, "masses of the chain problem")->capture_default_str();

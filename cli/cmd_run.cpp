@@ -1,4 +1,4 @@
-// `railflex run <case.toml> [--out DIR] [--set key=value ...] [--t-end T] [--check]`:
+// `railflex run <case.toml> [--out DIR] [--set key=value ...] [--t-end T] [--solver NAME] [--check]`:
 // the coupled vehicle-track simulation of a run case (docs/run.md).
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include "model/common/errors.hpp"
 #include "run/run_driver.hpp"
 #include "run/system_factory.hpp"
-#include "solvers/ida_integrator.hpp"
+#include "solvers/integrator_factory.hpp"
 
 namespace {
 
@@ -19,6 +19,7 @@ struct RunOptions {
   std::string out = "out/run";
   std::vector<std::string> set;
   std::optional<double> t_end;
+  std::string solver;  // --solver NAME = --set solver.name=NAME
   bool check = false;
   bool quiet = false;
 };
@@ -64,13 +65,16 @@ void print_summary(const railflex::run::RunReport& r) {
 
 int run(const RunOptions& o) {
   namespace rr = railflex::run;
-  const auto c = railflex::io::load_run_case(o.case_file, o.set, o.t_end);
+  auto set = o.set;
+  if (!o.solver.empty()) set.push_back("solver.name=" + o.solver);
+  const auto c = railflex::io::load_run_case(o.case_file, set, o.t_end);
   if (o.check) {
     print_case(c);
     return 0;
   }
-  auto system = rr::make_system(c);
-  railflex::solvers::IdaIntegrator ida(rr::integrator_options(c.solver));
+  auto system = rr::for_integrator(rr::make_system(c), c.solver.name);
+  auto integrator =
+      railflex::solvers::make_integrator(c.solver.name, rr::integrator_options(c.solver));
   rr::DriverOptions d;
   d.out_dir = o.out;
   d.t_end = system->initial_time() + c.run.t_end;
@@ -81,7 +85,7 @@ int run(const RunOptions& o) {
   d.channel_units = rr::channel_units(*system);
   d.spectrum_channels = {"w1l_normal_force", "w1l_lateral_force"};
   d.progress = o.quiet ? nullptr : &std::cerr;
-  const auto r = rr::run_simulation(*system, ida, d);
+  const auto r = rr::run_simulation(*system, *integrator, d);
   if (!r.ok) {
     std::cerr << fmt::format("railflex run: solver failure at t = {:.9g} s ({}): {}\n", r.stats.t,
                              r.failure_flag, r.failure);
@@ -109,6 +113,10 @@ const bool registered = railflex::cli::register_command(
       app.add_option("--set", o->set, "override a case key: key=value (repeatable)")
           ->allow_extra_args(false);
       app.add_option("--t-end", o->t_end, "simulated time [s] (replaces run.t_end)");
+      app.add_option("--solver", o->solver,
+                     "integrator (= --set solver.name=NAME): ida, cvode, dopri5, rk4, "
+                     "rosenbrock4, zhai, genalpha, newmark; fixed-step ones need "
+                     "--set solver.step=H");
       app.add_flag("--check", o->check, "validate the case and exit without simulating");
       app.add_flag("--quiet", o->quiet, "no progress line");
       return [o] { return run(*o); };

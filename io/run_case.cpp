@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "io/case_file.hpp"
@@ -15,6 +16,23 @@
 
 namespace railflex::io {
 namespace fs = std::filesystem;
+
+const std::vector<std::string>& solver_names() {
+  // The names of solvers/integrator_factory.hpp (io does not link solvers; a test checks that the
+  // two lists agree).
+  static const std::vector<std::string> names = {"ida",         "cvode", "dopri5",   "rk4",
+                                                 "rosenbrock4", "zhai",  "genalpha", "newmark"};
+  return names;
+}
+
+bool is_solver_name(const std::string& name) {
+  const auto& n = solver_names();
+  return std::find(n.begin(), n.end(), name) != n.end();
+}
+
+bool is_fixed_step_solver(const std::string& name) {
+  return name == "rk4" || name == "zhai" || name == "genalpha" || name == "newmark";
+}
 
 double vehicle_half_length(const model::VehicleParams& v) {
   return v.semi_bogie_centres + v.semi_wheelbase;
@@ -296,13 +314,31 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
 
   if (const auto s = root.optional_table("solver")) {
     c.solver.name = s->string_or("name", c.solver.name);
-    if (c.solver.name != "ida")
-      throw InputError(
-          fmt::format("{}: solver.name = \"{}\": expected \"ida\" (the only "
-                      "integrator available so far)",
-                      s->where("name"), c.solver.name));
-    c.solver.rtol = positive(*s, "rtol", "relative tolerance");
-    c.solver.atol = positive(*s, "atol", "absolute tolerance");
+    if (!is_solver_name(c.solver.name))
+      throw InputError(fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
+                                   s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
+    const bool fixed = is_fixed_step_solver(c.solver.name);
+    if (s->has("rtol") || !fixed) c.solver.rtol = positive(*s, "rtol", "relative tolerance");
+    if (s->has("atol") || !fixed) c.solver.atol = positive(*s, "atol", "absolute tolerance");
+    if (fixed) {
+      if (!s->has("step"))
+        throw InputError(fmt::format(
+            "{}: solver.step is required for the fixed-step integrator \"{}\" (the step in s, "
+            "e.g. step = 1e-5)",
+            s->where("name"), c.solver.name));
+      c.solver.step = positive(*s, "step", "fixed step in s");
+    } else if (s->has("step")) {
+      throw InputError(fmt::format(
+          "{}: solver.step applies only to the fixed-step integrators rk4, zhai, genalpha and "
+          "newmark, not to \"{}\" (its step is adaptive: set solver.rtol/atol)",
+          s->where("step"), c.solver.name));
+    }
+    c.solver.rho_inf = s->number_or("rho_inf", c.solver.rho_inf);
+    if (!(c.solver.rho_inf >= 0.0 && c.solver.rho_inf <= 1.0))
+      throw InputError(fmt::format(
+          "{}: solver.rho_inf = {} must lie in [0, 1] (generalized-alpha spectral radius at "
+          "infinite frequency)",
+          s->where("rho_inf"), c.solver.rho_inf));
     c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
     const double order = s->number_or("max_order", 5.0);
     if (order != std::floor(order) || order < 1.0 || order > 5.0)

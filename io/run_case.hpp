@@ -64,12 +64,14 @@ struct RunSettings {
 };
 
 struct SolverSettings {
-  std::string name = "ida";
+  std::string name = "ida";  // any name of solvers/integrator_factory.hpp
   double rtol = 1e-5;
   double atol = 1e-8;
   double max_step = 0.0;  // s, 0 = unlimited
   int max_order = 5;
   std::string linear_solver = "auto";  // auto | dense | klu
+  double step = 0.0;                   // s, fixed-step integrators (rk4, zhai, genalpha, newmark)
+  double rho_inf = 0.9;                // generalized-alpha spectral radius at infinity, [0, 1]
 };
 
 struct RunCase {
@@ -94,6 +96,12 @@ RunCase load_run_case(const std::filesystem::path& path,
 // tape circles (2 mm) or the mode selection does not fit them; `source` names the data.
 void check_modal_interface(const RunCase& run_case, const model::wheelset::WheelsetModalData& modal,
                            const std::string& source);
+
+// Integrator names a case may give as solver.name (those of solvers/integrator_factory.hpp), and
+// whether one takes a fixed step (solver.step).
+const std::vector<std::string>& solver_names();
+bool is_solver_name(const std::string& name);
+bool is_fixed_step_solver(const std::string& name);
 
 // Half length of the vehicle between the outer wheelsets, l_c + l_t (m).
 double vehicle_half_length(const model::VehicleParams& v);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "model/common/errors.hpp"
+#include "solvers/integrator_factory.hpp"
+#include "solvers/semi_explicit_system.hpp"
 
 #ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
 #include "io/profile_files.hpp"
@@ -64,7 +66,24 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase& c) {
   return std::make_unique<model::VehicleTrackSystem>(system_config(c));
 }
 
+SystemMaker system_maker(const io::RunCase& c) {
+  auto config = std::make_shared<const model::SystemConfig>(system_config(c));
+  return [config](const std::string& solver) {
+    return for_integrator(std::make_unique<model::VehicleTrackSystem>(*config), solver);
+  };
+}
+
+namespace {
+std::size_t positions_of(const model::DaeSystem& system) {
+  if (const auto* v = dynamic_cast<const model::VehicleTrackSystem*>(&system))
+    return static_cast<std::size_t>(v->num_q());
+  return system.num_positions();
+}
+}  // namespace
+
 std::vector<std::string> channel_units(const model::DaeSystem& system) {
+  if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
+    return channel_units(w->inner());
   if (const auto* v = dynamic_cast<const model::VehicleTrackSystem*>(&system))
     return v->output_units();
   return {};
@@ -80,7 +99,27 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase&) {
 }
 
 std::vector<std::string> channel_units(const model::DaeSystem&) { return {}; }
+
+SystemMaker system_maker(const io::RunCase& c) {
+  make_system(c);  // throws the message above
+  return {};
+}
+
+namespace {
+std::size_t positions_of(const model::DaeSystem& system) { return system.num_positions(); }
+}  // namespace
 #endif
+
+std::unique_ptr<model::DaeSystem> for_integrator(std::unique_ptr<model::DaeSystem> system,
+                                                 const std::string& solver) {
+  const auto traits = solvers::make_integrator(solver)->traits();
+  const bool explicit_missing = traits.needs_explicit_form && !system->has_explicit_form();
+  const bool layout_missing = traits.needs_second_order && system->num_positions() == 0;
+  if (!explicit_missing && !layout_missing) return system;
+  solvers::SemiExplicitSystem::Options o;
+  o.num_positions = positions_of(*system);
+  return std::make_unique<solvers::SemiExplicitSystem>(std::move(system), o);
+}
 
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   solvers::IntegratorOptions o;
@@ -88,6 +127,8 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   o.atol = s.atol;
   o.max_step = s.max_step;
   o.max_order = s.max_order;
+  o.fixed_step = s.step;
+  o.rho_inf = s.rho_inf;
   o.linear_solver = s.linear_solver == "dense" ? solvers::LinearSolverKind::Dense
                     : s.linear_solver == "klu" ? solvers::LinearSolverKind::Klu
                                                : solvers::LinearSolverKind::Auto;

@@ -2,7 +2,9 @@
 // Builds the coupled vehicle-track DAE of a run case (the one place where the
 // driver meets model::VehicleTrackSystem, issue 7, model/system/**).
 
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "io/run_case.hpp"
 #include "model/dae/dae_system.hpp"
@@ -25,6 +27,19 @@ model::SystemConfig system_config(const io::RunCase& run_case);
 
 // The coupled system of the case (model::VehicleTrackSystem); ModelError when not built in.
 std::unique_ptr<model::DaeSystem> make_system(const io::RunCase& run_case);
+
+// The system an integrator runs on: `system` itself, or, when the integrator (by factory name)
+// needs the explicit form or the second-order layout y = [q, v, s] and the system lacks them, the
+// system wrapped in solvers::SemiExplicitSystem (nested contact-point solve; num_positions from
+// VehicleTrackSystem::num_q()). docs/solver-comparison.md, "Coupled cases".
+std::unique_ptr<model::DaeSystem> for_integrator(std::unique_ptr<model::DaeSystem> system,
+                                                 const std::string& solver);
+
+// A factory of fresh coupled systems of the case for a given integrator name: the expensive part
+// (profiles, wheelset FE modes) is done once, here; each call builds the system (assembly and
+// static equilibrium) and wraps it as for_integrator() does. ModelError when not built in.
+using SystemMaker = std::function<std::unique_ptr<model::DaeSystem>(const std::string& solver)>;
+SystemMaker system_maker(const io::RunCase& run_case);
 
 // Units of the system's channels (VehicleTrackSystem::output_units()), or empty.
 std::vector<std::string> channel_units(const model::DaeSystem& system);

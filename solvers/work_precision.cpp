@@ -31,8 +31,13 @@ struct Run {
   std::vector<double> values;
   SolverStatistics stats;
 };
-Run sample(const CompareSpec& spec, Integrator& integrator) {
-  auto system = spec.make_system();
+std::unique_ptr<model::DaeSystem> build(const CompareSpec& spec, const std::string& solver) {
+  return spec.make_system_for ? spec.make_system_for(solver) : spec.make_system();
+}
+
+// Integrates a built system; cpu_s is the CPU time of the solve alone.
+Run sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
+           Integrator& integrator, double& cpu_s) {
   const std::size_t c = find_channel(*system, spec.channel);
   std::vector<double> out(system->output_names().size());
   Run run;
@@ -46,7 +51,14 @@ Run sample(const CompareSpec& spec, Integrator& integrator) {
     run.values.push_back(out[c]);
     return true;
   };
-  run.stats = integrator.solve(*system, req).stats;
+  const double c0 = cpu_seconds();
+  try {
+    run.stats = integrator.solve(*system, req).stats;
+  } catch (...) {
+    cpu_s = cpu_seconds() - c0;
+    throw;
+  }
+  cpu_s = cpu_seconds() - c0;
   return run;
 }
 
@@ -73,6 +85,7 @@ std::string case_hash(const CompareSpec& spec) {
       << spec.output_times.size();
   for (double t : spec.output_times) key << ',' << t;
   key << '|' << spec.reference_solver << '|' << spec.reference_tol;
+  if (spec.atol_ratio != 1.0) key << '|' << spec.atol_ratio;  // (keeps the older cache keys)
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
   for (unsigned char ch : key.str()) {
     h ^= ch;
@@ -102,18 +115,17 @@ Reference compute_reference(const CompareSpec& spec) {
     }
   }
   IntegratorOptions o = spec.base_options;
-  o.rtol = o.atol = spec.reference_tol;
+  o.rtol = spec.reference_tol;
+  o.atol = spec.atol_ratio * spec.reference_tol;
   o.fixed_step = spec.reference_tol;  // a fixed-step reference takes the value as its step
   auto integrator = make_integrator(spec.reference_solver, o);
-  const double c0 = cpu_seconds();
   Run run;
   try {
-    run = sample(spec, *integrator);
+    run = sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s);
   } catch (const IntegrationError& e) {
     throw ModelError(fmt::format("the reference run ({} at {:g}) failed: {}", spec.reference_solver,
                                  spec.reference_tol, e.what()));
   }
-  ref.cpu_s = cpu_seconds() - c0;
   if (run.values.size() != spec.output_times.size())
     throw ModelError("the reference run stopped before the last output time");
   ref.values = std::move(run.values);
@@ -135,13 +147,13 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   row.setting = setting;
   row.error_rms = row.error_max = kNaN;
   IntegratorOptions o = spec.base_options;
-  o.rtol = o.atol = setting;
+  o.rtol = setting;
+  o.atol = spec.atol_ratio * setting;
   o.fixed_step = setting;
-  const double c0 = cpu_seconds();
   try {
     auto integrator = make_integrator(solver, o);
-    const Run run = sample(spec, *integrator);
-    row.cpu_s = cpu_seconds() - c0;
+    auto system = build(spec, solver);
+    const Run run = sample(spec, std::move(system), *integrator, row.cpu_s);
     row.steps = run.stats.steps;
     row.rhs_evals = run.stats.residual_evals + run.stats.fd_residual_evals;
     row.jac_evals = run.stats.jacobian_evals;
@@ -166,7 +178,6 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.error_rms = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
     row.error_max = mx;
   } catch (const IntegrationError& e) {
-    row.cpu_s = cpu_seconds() - c0;
     row.status = e.flag() == kUnstableFlag ? "unstable" : "failed";
     row.steps = e.stats().steps;
     row.rhs_evals = e.stats().residual_evals + e.stats().fd_residual_evals;
@@ -176,7 +187,6 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.status = "failed";
     row.message = e.what();
   } catch (const ModelError& e) {
-    row.cpu_s = cpu_seconds() - c0;
     row.status = "failed";
     row.message = e.what();
   }

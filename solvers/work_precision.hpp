@@ -4,7 +4,8 @@
 //
 //   error_rms = sqrt(mean (c - r)^2) / sqrt(mean r^2),   error_max = max |c - r|
 //
-// (c: the run's channel, r: the reference's, at the same output times). The
+// (c: the run's channel, r: the reference's, at the same output times). CPU time
+// (std::clock) covers the integration only, not the construction of the system. The
 // reference is computed once per case and cached on disk as
 // <cache_dir>/reference-<hash>.csv, the hash (FNV-1a 64) taken over the case key,
 // channel, times and reference settings. Failed and unstable runs are kept as rows.
@@ -21,6 +22,9 @@ namespace railflex::solvers {
 
 struct CompareSpec {
   std::function<std::unique_ptr<model::DaeSystem>()> make_system;  // a fresh system per run
+  // If set, used instead of make_system: a fresh system for the named integrator (e.g. the
+  // coupled model wrapped in SemiExplicitSystem for the ODE and second-order methods).
+  std::function<std::unique_ptr<model::DaeSystem>(const std::string& solver)> make_system_for;
   std::string case_key;  // text identifying the case (problem, parameters) for the cache
   std::string channel;   // output name, with or without its " [unit]"
   double t_end = 0.0;
@@ -30,6 +34,9 @@ struct CompareSpec {
   std::vector<double> steps;       // settings of fixed-step solvers [s]
   std::string reference_solver = "ida";
   double reference_tol = 1e-10;
+  // Adaptive settings: rtol = tol, atol = atol_ratio * tol (1: atol = rtol; coupled cases use
+  // the case's solver.atol / solver.rtol, since their unknowns are ~1e-4 m).
+  double atol_ratio = 1.0;
   IntegratorOptions base_options;   // everything else (linear solver, rho_inf, ...)
   std::filesystem::path cache_dir;  // empty: no cache
 };
