@@ -220,12 +220,14 @@ int run(const Options& o) {
              t_first, spec.t_end,
              ref.from_cache ? fmt::format("cached {}", ref.file.string())
                             : fmt::format("computed in {:.3f} s", ref.cpu_s));
-  fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11}\n", "solver", "setting",
-             "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms", "error_max");
+  fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11} {:>11}\n", "solver",
+             "setting", "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms", "error_max",
+             "err_rms_dyn");
   const auto rows = solvers::run_compare(spec, ref, [](const solvers::CompareRow& r) {
-    fmt::print("{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e}\n", r.solver,
+    fmt::print("{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e} {:>11.3e}\n",
+               r.solver,
                r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals, r.error_rms,
-               r.error_max);
+               r.error_max, r.error_rms_dynamic);
     if (r.status != "ok") fmt::print("    {}: {}\n", r.status, r.message.substr(0, 300));
   });
   solvers::write_compare_csv(out / "compare.csv", rows);

@@ -145,7 +145,7 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   CompareRow row;
   row.solver = solver;
   row.setting = setting;
-  row.error_rms = row.error_max = kNaN;
+  row.error_rms = row.error_max = row.error_rms_dynamic = kNaN;
   IntegratorOptions o = spec.base_options;
   o.rtol = setting;
   o.atol = spec.atol_ratio * setting;
@@ -162,13 +162,16 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
       row.message = "stopped before the last output time";
       return row;
     }
-    double num = 0.0, den = 0.0, mx = 0.0;
+    double num = 0.0, den = 0.0, mx = 0.0, mean = 0.0, var = 0.0;
     for (std::size_t k = 0; k < ref.values.size(); ++k) {
       const double d = run.values[k] - ref.values[k];
       num += d * d;
       den += ref.values[k] * ref.values[k];
       mx = std::max(mx, std::abs(d));
+      mean += ref.values[k];
     }
+    mean /= static_cast<double>(ref.values.size());
+    for (double r : ref.values) var += (r - mean) * (r - mean);
     if (!std::isfinite(num)) {
       row.status = "unstable";
       row.message = "non-finite output";
@@ -177,6 +180,7 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.status = "ok";
     row.error_rms = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
     row.error_max = mx;
+    row.error_rms_dynamic = var > 0 ? std::sqrt(num / var) : kNaN;
   } catch (const IntegrationError& e) {
     row.status = e.flag() == kUnstableFlag ? "unstable" : "failed";
     row.steps = e.stats().steps;
@@ -208,12 +212,14 @@ std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& re
 
 void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows) {
   std::ostringstream s;
-  s << "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max\n";
+  s << "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,"
+       "error_rms_dynamic\n";
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6e}", v) : std::string(); };
   for (const auto& r : rows)
     s << r.solver << ',' << fmt::format("{:g}", r.setting) << ',' << r.status << ','
       << fmt::format("{:.6f}", r.cpu_s) << ',' << r.steps << ',' << r.rhs_evals << ','
-      << r.jac_evals << ',' << num(r.error_rms) << ',' << num(r.error_max) << '\n';
+      << r.jac_evals << ',' << num(r.error_rms) << ',' << num(r.error_max) << ','
+      << num(r.error_rms_dynamic) << '\n';
   io::write_file_atomically(path, s.str());
 }
 

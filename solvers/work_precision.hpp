@@ -55,6 +55,9 @@ struct CompareRow {
   double cpu_s = 0.0;
   long steps = 0, rhs_evals = 0, jac_evals = 0;
   double error_rms = 0.0, error_max = 0.0;  // NaN unless ok
+  // sqrt(mean (c - r)^2) / sqrt(mean (r - mean r)^2): the error over the reference's
+  // dynamic part (a wheel force has a large static mean). NaN unless ok.
+  double error_rms_dynamic = 0.0;
   std::string message;                      // why it failed
 };
 
@@ -67,7 +70,8 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
                    double setting);
 std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& ref,
                                     const std::function<void(const CompareRow&)>& progress = {});
-// compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max
+// compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,
+// error_rms_dynamic
 void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows);
 
 }  // namespace railflex::solvers

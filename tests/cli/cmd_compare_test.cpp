@@ -45,7 +45,8 @@ TEST_CASE("compare writes compare.csv with ok and unstable rows and caches the r
   const auto rows = read_csv(dir / "compare.csv");
   REQUIRE(rows.size() == 5);
   CHECK(rows[0] == std::vector<std::string>{"solver", "setting", "status", "cpu_s", "steps",
-                                            "rhs_evals", "jac_evals", "error_rms", "error_max"});
+                                            "rhs_evals", "jac_evals", "error_rms", "error_max",
+                                            "error_rms_dynamic"});
   CHECK(rows[1][0] == "cvode");
   CHECK(rows[1][2] == "ok");
   CHECK(rows[3][0] == "zhai");
