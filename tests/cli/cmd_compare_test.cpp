@@ -28,6 +28,8 @@ CliRun compare_cli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 using railflex::testing::read_csv;
+const std::string kRigidCase =
+    std::string(RAILFLEX_SOURCE_DIR) + "/cases/examples/rigid-irr1-300-model4.toml";
 }  // namespace
 
 TEST_CASE("compare writes compare.csv with ok and unstable rows and caches the reference") {
@@ -77,7 +79,8 @@ TEST_CASE("compare rejects bad input with exit code 2 and names the option") {
       {"--problem oscillator --reference ida", "--reference"},
       {"--problem oscillator --channel nothing", "--channel"},
       {"--problem oscillator --rho-inf 2", "--rho-inf"},
-      {"some_case.toml", "issue 7"},
+      {"no_such_case.toml", "no_such_case.toml"},
+      {"--problem oscillator --set run.speed=1", "--set"},
   };
   for (const auto& c : cases) {
     const auto r = compare_cli(std::string(c.args) + " --out " +
@@ -86,4 +89,62 @@ TEST_CASE("compare rejects bad input with exit code 2 and names the option") {
     CHECK(r.code == 2);
     CHECK_THAT(r.out, Contains(c.message));
   }
+  const std::string rigid = kRigidCase + " --set wheelset.model=1 --t-end 0.01";
+  const Case case_file_cases[] = {
+      {" --problem oscillator", "either a case file or --problem"},
+      {" --channel nothing", "--channel"},
+      {" --set solver.name=zhia", "solver.name = \"zhia\""},
+      {" --transient 0.02", "--transient"},
+      {" --set run.sped=3", "run.sped"},
+  };
+  for (const auto& c : case_file_cases) {
+    const auto r = compare_cli(rigid + c.args + " --out " +
+                               (std::filesystem::temp_directory_path() / "rf_cmp_bad").string());
+    INFO(c.args << "\n" << r.out);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Contains(c.message));
+  }
+}
+
+TEST_CASE("compare runs every solver on a coupled case file, failed settings kept as rows") {
+  const auto dir = std::filesystem::temp_directory_path() / "railflex_compare_case_test";
+  std::filesystem::remove_all(dir);
+  // Model I on rigid rails, 0.03 s (300 outputs at the case's 10 kHz). Zhai at 5e-3 s is
+  // beyond its stability limit (at 2e-3 s its error is already 200 %; at 5e-3 s the state
+  // leaves the contact's domain after 4 steps: RHS failure of the nested contact solve).
+  const std::string args = kRigidCase +
+                           " --set wheelset.model=1 --t-end 0.03 --solvers ida,cvode,zhai,genalpha"
+                           " --tolerances 1e-6 --steps 2e-5,5e-3 --channel wheel1.normal_force"
+                           " --out " +
+                           dir.string();
+  auto r = compare_cli(args);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Contains("channel 'w1l_normal_force'"));  // the alias of wheel1
+  CHECK_THAT(r.out, Contains("300 outputs"));
+  const auto rows = read_csv(dir / "compare.csv");
+  REQUIRE(rows.size() == 7);
+  auto row = [&](const std::string& solver, const std::string& setting) {
+    for (const auto& x : rows)
+      if (x[0] == solver && x[1] == setting) return x;
+    FAIL("no row " << solver << " " << setting);
+    return rows[0];
+  };
+  for (const auto& [solver, setting] :
+       {std::pair{"ida", "1e-06"}, {"cvode", "1e-06"}, {"zhai", "2e-05"}, {"genalpha", "2e-05"}}) {
+    const auto x = row(solver, setting);
+    INFO(solver);
+    CHECK(x[2] == "ok");
+    // Every method converges to the IDA 1e-10 reference: IDA/CVODE at 1e-6 (global error
+    // ~10-100 tol) and Zhai/generalized-alpha at 2e-5 s (measured 2e-5 .. 1e-4 on the rigid
+    // example, second order) are within 1e-3 of the wheel-load RMS (~70 N of 70 kN).
+    CHECK(std::stod(x[7]) < 1e-3);
+  }
+  const auto z = row("zhai", "0.005");
+  CHECK(z[2] != "ok");  // recorded, not dropped
+  CHECK(z[7].empty());
+  r = compare_cli(args);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Contains("cached"));
+  std::filesystem::remove_all(dir);
 }

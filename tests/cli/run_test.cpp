@@ -58,3 +58,27 @@ TEST_CASE("railflex run: bad input exits 2 and writes nothing", "[cli][run]") {
   CHECK(r.code == 2);
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("railflex run --solver: any integrator runs a case; a bad name exits 2", "[cli][run]") {
+  const std::string rigid =
+      std::string(RAILFLEX_SOURCE_DIR) + "/cases/examples/rigid-irr1-300-model4.toml";
+  const fs::path out = scratch_dir() / "out_solver";
+  fs::remove_all(out);
+  Run r = run("run " + rigid + " --out " + out.string() + " --solver zhia --set wheelset.model=1");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("solver.name = \"zhia\": unknown integrator, expected one of"));
+  CHECK_FALSE(fs::exists(out / "timeseries.csv"));
+  r = run("run " + rigid + " --out " + out.string() + " --solver zhai --set wheelset.model=1");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("solver.step is required"));
+  r = run("run " + rigid + " --quiet --out " + out.string() +
+          " --solver zhai --set solver.step=2e-5 --set wheelset.model=1 --t-end 0.01"
+          " --set run.transient=0");
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(out / "summary.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CHECK_THAT(ss.str(), Contains("\"zhai\""));
+  CHECK(fs::exists(out / "timeseries.csv"));
+}

@@ -8,6 +8,7 @@
 
 #include "io/modal_file.hpp"
 #include "model/common/errors.hpp"
+#include "solvers/integrator_factory.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
@@ -152,4 +153,42 @@ TEST_CASE("run case: flexible wheelset needs modal data; mismatched interface re
       error_of(p, {"wheelset.model=4", "wheelset.modal_file=\"" + modal.string() + "\""});
   CHECK_THAT(e, Contains("interface"));
   CHECK_THAT(e, Contains("another wheelset"));
+}
+
+TEST_CASE("run case: solver.name takes every integrator; bad solver settings are named",
+          "[io][run]") {
+  // io keeps its own list (it does not link solvers/): it must be the factory's, and the
+  // fixed-step ones those whose traits say so.
+  REQUIRE(railflex::io::solver_names() == railflex::solvers::integrator_names());
+  for (const auto& name : railflex::io::solver_names())
+    CHECK(railflex::io::is_fixed_step_solver(name) ==
+          !railflex::solvers::make_integrator(name)->traits().adaptive);
+  for (const auto& name : railflex::io::solver_names()) {
+    INFO(name);
+    const bool fixed = railflex::io::is_fixed_step_solver(name);
+    const auto c = load_run_case(
+        write("solver.toml", base_case() + "\n[solver]\nname = \"" + name + "\"\n" +
+                                 (fixed ? "step = 2e-5\nrho_inf = 0.8\n"
+                                        : "rtol = 1e-6\natol = 1e-9\n")));
+    CHECK(c.solver.name == name);
+    if (fixed) {
+      CHECK(c.solver.step == 2e-5);
+      CHECK(c.solver.rho_inf == 0.8);
+    } else {
+      CHECK(c.solver.rtol == 1e-6);
+    }
+  }
+  const auto p = write("solver_bad.toml", base_case() + "\n[solver]\nname = \"zhia\"\n");
+  const auto e = error_of(p);
+  CHECK_THAT(e, Contains("solver.name = \"zhia\""));
+  CHECK_THAT(e, Contains("expected one of ida, cvode, dopri5, rk4, rosenbrock4, zhai"));
+  CHECK_THAT(e, Contains("solver_bad.toml:"));  // file and line
+  const auto q = write("solver_nostep.toml", base_case() + "\n[solver]\nname = \"zhai\"\n");
+  CHECK_THAT(error_of(q), Contains("solver.step is required"));
+  CHECK_THAT(error_of(q, {"solver.step=-1"}), Contains("solver.step must be > 0"));
+  CHECK_THAT(error_of(q, {"solver.step=1e-5", "solver.rho_inf=1.5"}),
+             Contains("solver.rho_inf = 1.5 must lie in [0, 1]"));
+  const auto r = write("solver_step_ida.toml",
+                       base_case() + "\n[solver]\nname = \"ida\"\nrtol = 1e-5\natol = 1e-8\n");
+  CHECK_THAT(error_of(r, {"solver.step=1e-5"}), Contains("applies only to the fixed-step"));
 }
