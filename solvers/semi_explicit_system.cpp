@@ -274,6 +274,16 @@ bool SemiExplicitSystem::solve_algebraic(double t, std::span<double> y) {
       return true;
     }
     if (!std::isfinite(norm)) break;
+    double ya_max = 0.0;
+    for (std::size_t k = 0; k < na; ++k) ya_max = std::max(ya_max, std::abs(y[d.alg[k]]));
+    const bool floor = norm <= options_.newton_floor * (1.0 + ya_max);
+    if (it > 0 && norm > 0.5 * prev && floor) converged = true;  // round-off level reached
+    if (converged) {
+      d.cache_valid = true;
+      d.cache_t = t;
+      std::copy(y.begin(), y.end(), d.cache_y.begin());
+      return true;
+    }
     if (it > 0 && norm > 0.5 * prev) {  // not contracting: fresh J_aa at this iterate
       if (refreshed || !refresh_jaa(t, y)) break;
       refreshed = true;

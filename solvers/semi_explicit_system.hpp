@@ -13,7 +13,7 @@
 // Explicit form:   y'_d = -A^-1 F_d(t, y, y' = 0)   (A factorised once, sparse LU)
 // Nested solve:    y_a from g(t, y_d, y_a) = 0 by a warm-started modified Newton,
 //                  J_aa = dg/dy_a by coloured forward differences, dense LU,
-//                  refreshed when the iteration stops contracting.
+//                  refreshed when the iteration stops contracting above round-off.
 // A is taken once at the initial guess as J(cj = 1) - J(cj = 0) (analytic model
 // Jacobian) or by differences in y' (linear in y' by assumption); entries of A
 // in algebraic rows or columns make the constructor throw std::invalid_argument.
@@ -43,8 +43,14 @@ class SemiExplicitSystem final : public model::DaeSystem {
   struct Options {
     std::size_t num_positions = 0;      // m of the layout y = [q (m), v (m), s]; 0: none
     std::size_t max_fill_block = 400;   // largest block of A whose inverse widens the pattern
-    double newton_abs = 1e-13;          // nested Newton: |dy_a| <= abs + rel |y_a|
-    double newton_rel = 1e-11;
+    // Nested Newton: converged when |dy_a| <= abs + rel |y_a| for every entry, or when it
+    // stops contracting below floor (1 + max |y_a|) (the round-off level of g). It is run
+    // close to round-off because the integrators difference f: a loosely solved y_a makes
+    // f noisy and the FD Jacobians of CVODE/rosenbrock4 wrong (measured on the rigid
+    // example: CVODE 819 steps at abs 1e-13 / rel 1e-11 against 470 here, rtol 1e-6).
+    double newton_abs = 1e-16;
+    double newton_rel = 1e-14;
+    double newton_floor = 1e-12;
     int newton_max_iters = 12;
   };
   // Throws std::invalid_argument if the structure above does not hold.
