@@ -85,7 +85,8 @@ std::vector<double> positive_list(const std::string& s, const char* option) {
   return v;
 }
 
-// Issue spelling "wheel<k>.<quantity>" (wheels 1..8 = w1l, w1r, ..., w4r) -> "w<j><l|r>_<quantity>".
+// Issue spelling "wheel<k>.<quantity>" (wheels 1..8 = w1l, w1r, ..., w4r) ->
+// "w<j><l|r>_<quantity>".
 std::string channel_alias(const std::string& name) {
   if (name.rfind("wheel", 0) != 0) return name;
   const auto dot = name.find('.');
@@ -120,11 +121,11 @@ int run(const Options& o) {
     }
     // The error skips the case's transient when it is at most half the run (else none).
     const double case_transient = railflex::io::load_run_case(o.case_file, o.set).run.transient;
-    const double run_length = case_t_end ? *case_t_end
-                                         : railflex::io::load_run_case(o.case_file, o.set).run.t_end;
-    transient = o.transient >= 0.0                        ? o.transient
+    const double run_length =
+        case_t_end ? *case_t_end : railflex::io::load_run_case(o.case_file, o.set).run.t_end;
+    transient = o.transient >= 0.0                   ? o.transient
                 : case_transient <= 0.5 * run_length ? case_transient
-                                                          : 0.0;
+                                                     : 0.0;
     if (!(transient < run_length))
       throw InputError(fmt::format("option --transient: {} s must be shorter than the run ({} s)",
                                    transient, run_length));
@@ -198,8 +199,7 @@ int run(const Options& o) {
   spec.steps = positive_list(o.steps, "--steps");
   if (o.steps.empty()) {
     // Default steps: t_end / 100 ... t_end / 12800.
-    for (int k = 0; k < 8; ++k)
-      spec.steps.push_back((t_end - t0) / (100.0 * std::pow(2.0, k)));
+    for (int k = 0; k < 8; ++k) spec.steps.push_back((t_end - t0) / (100.0 * std::pow(2.0, k)));
   }
   const auto colon = reference.find(':');
   if (colon == std::string::npos || !solvers::is_integrator_name(reference.substr(0, colon)) ||
@@ -225,9 +225,8 @@ int run(const Options& o) {
              "err_rms_dyn");
   const auto rows = solvers::run_compare(spec, ref, [](const solvers::CompareRow& r) {
     fmt::print("{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e} {:>11.3e}\n",
-               r.solver,
-               r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals, r.error_rms,
-               r.error_max, r.error_rms_dynamic);
+               r.solver, r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals,
+               r.error_rms, r.error_max, r.error_rms_dynamic);
     if (r.status != "ok") fmt::print("    {}: {}\n", r.status, r.message.substr(0, 300));
   });
   solvers::write_compare_csv(out / "compare.csv", rows);

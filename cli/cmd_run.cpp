@@ -1,5 +1,5 @@
-// `railflex run <case.toml> [--out DIR] [--set key=value ...] [--t-end T] [--solver NAME] [--check]`:
-// the coupled vehicle-track simulation of a run case (docs/run.md).
+// `railflex run <case.toml> [--out DIR] [--set key=value ...] [--t-end T] [--solver NAME]
+// [--check]`: the coupled vehicle-track simulation of a run case (docs/run.md).
 #include <fmt/format.h>
 
 #include <iostream>

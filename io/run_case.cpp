@@ -315,8 +315,9 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
   if (const auto s = root.optional_table("solver")) {
     c.solver.name = s->string_or("name", c.solver.name);
     if (!is_solver_name(c.solver.name))
-      throw InputError(fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
-                                   s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
+      throw InputError(
+          fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
+                      s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
     const bool fixed = is_fixed_step_solver(c.solver.name);
     if (s->has("rtol") || !fixed) c.solver.rtol = positive(*s, "rtol", "relative tolerance");
     if (s->has("atol") || !fixed) c.solver.atol = positive(*s, "atol", "absolute tolerance");

@@ -26,7 +26,7 @@ struct SemiExplicitSystem::Impl {
   std::vector<Index> red;  // full index -> position in diff or alg
   // Mass matrix A = dF_d/dy'_d, factorised once.
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> a_lu;
-  std::vector<std::size_t> block_of;                // differential position -> block id
+  std::vector<std::size_t> block_of;                 // differential position -> block id
   std::vector<std::vector<std::size_t>> block_rows;  // block id -> full row indices
   // Pattern seen by the integrators (the inner one, possibly widened).
   std::uint64_t revision = 0;
@@ -105,8 +105,7 @@ SemiExplicitSystem::SemiExplicitSystem(std::unique_ptr<model::DaeSystem> inner,
     ok = inner_->residual(t0, y0, yp0, f0) && fd.evaluate(*inner_, t0, y0, yp0, f0, 1.0, j1) &&
          fd.evaluate(*inner_, t0, y0, yp0, f0, 0.0, j0);
   }
-  if (!ok)
-    throw std::invalid_argument("SemiExplicitSystem: the model failed at its initial guess");
+  if (!ok) throw std::invalid_argument("SemiExplicitSystem: the model failed at its initial guess");
   double amax = 0.0;
   for (std::size_t k = 0; k < nnz; ++k) amax = std::max(amax, std::abs(j1[k] - j0[k]));
   const double thr = 1e-9 * amax;  // FD noise of a y'-linear residual (exact when analytic)
@@ -240,52 +239,45 @@ bool SemiExplicitSystem::refresh_jaa(double t, std::span<const double> y) {
   return d.jaa_valid;
 }
 
-bool SemiExplicitSystem::solve_algebraic(double t, std::span<double> y) {
+bool SemiExplicitSystem::newton(double t, std::span<double> y, bool full, int max_iters) {
+  // Modified Newton (full = false: J_aa kept while the iteration contracts, refreshed once
+  // when it stops) or full Newton (fresh J_aa at every iterate) on g(t, y_d, y_a) = 0.
   auto& d = *impl_;
   const std::size_t na = d.alg.size();
-  if (na == 0) return true;
-  if (inner_->pattern_revision() != d.revision) rebuild_pattern();
-  for (std::size_t k = 0; k < na; ++k) d.ya_start[k] = y[d.alg[k]];
   bool refreshed = false;
   double prev = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < options_.newton_max_iters; ++it) {
+  for (int it = 0; it < max_iters; ++it) {
     ++newton_residuals;
-    if (!inner_->residual(t, y, d.yp0, d.res)) break;
+    if (!inner_->residual(t, y, d.yp0, d.res)) return false;
     for (std::size_t k = 0; k < na; ++k) d.ra[k] = d.res[d.alg[k]];
-    if (!d.ra.allFinite()) break;
-    if (!d.jaa_valid) {
-      if (refreshed || !refresh_jaa(t, y)) break;
+    if (!d.ra.allFinite()) return false;
+    if (!d.jaa_valid || (full && it > 0)) {
+      if ((!full && refreshed) || !refresh_jaa(t, y)) return false;
       refreshed = true;
     }
     d.dya.noalias() = d.jaa_lu.solve(d.ra);
     bool converged = true;
-    double norm = 0.0;
+    double norm = 0.0, ya_max = 0.0;
     for (std::size_t k = 0; k < na; ++k) {
       const double dy = std::abs(d.dya[k]);
       norm = std::max(norm, dy);
+      ya_max = std::max(ya_max, std::abs(y[d.alg[k]]));
       if (!(dy <= options_.newton_abs + options_.newton_rel * std::abs(y[d.alg[k]])))
         converged = false;
     }
+    if (!std::isfinite(norm)) return false;
+    // Round-off level of g reached: the iteration no longer contracts below the floor.
+    if (it > 0 && norm > 0.5 * prev && norm <= options_.newton_floor * (1.0 + ya_max))
+      converged = true;
     if (converged) {
-      // y is accepted as is (|dy| is below the tolerance); d.res is F at exactly y.
+      // y is accepted as is (|dy| at the tolerance); d.res is F at exactly y.
       d.cache_valid = true;
       d.cache_t = t;
       std::copy(y.begin(), y.end(), d.cache_y.begin());
       return true;
     }
-    if (!std::isfinite(norm)) break;
-    double ya_max = 0.0;
-    for (std::size_t k = 0; k < na; ++k) ya_max = std::max(ya_max, std::abs(y[d.alg[k]]));
-    const bool floor = norm <= options_.newton_floor * (1.0 + ya_max);
-    if (it > 0 && norm > 0.5 * prev && floor) converged = true;  // round-off level reached
-    if (converged) {
-      d.cache_valid = true;
-      d.cache_t = t;
-      std::copy(y.begin(), y.end(), d.cache_y.begin());
-      return true;
-    }
-    if (it > 0 && norm > 0.5 * prev) {  // not contracting: fresh J_aa at this iterate
-      if (refreshed || !refresh_jaa(t, y)) break;
+    if (!full && it > 0 && norm > 0.5 * prev) {  // not contracting: fresh J_aa at this iterate
+      if (refreshed || !refresh_jaa(t, y)) return false;
       refreshed = true;
       d.dya.noalias() = d.jaa_lu.solve(d.ra);
       norm = d.dya.cwiseAbs().maxCoeff();
@@ -294,6 +286,21 @@ bool SemiExplicitSystem::solve_algebraic(double t, std::span<double> y) {
     for (std::size_t k = 0; k < na; ++k) y[d.alg[k]] -= d.dya[k];
     prev = norm;
   }
+  return false;
+}
+
+bool SemiExplicitSystem::solve_algebraic(double t, std::span<double> y) {
+  auto& d = *impl_;
+  const std::size_t na = d.alg.size();
+  if (na == 0) return true;
+  if (inner_->pattern_revision() != d.revision) rebuild_pattern();
+  for (std::size_t k = 0; k < na; ++k) d.ya_start[k] = y[d.alg[k]];
+  if (newton(t, y, false, options_.newton_max_iters)) return true;
+  // Fallback: full Newton from the warm start (a far trial state, e.g. a Rosenbrock stage).
+  ++newton_fallbacks;
+  for (std::size_t k = 0; k < na; ++k) y[d.alg[k]] = d.ya_start[k];
+  d.jaa_valid = false;
+  if (newton(t, y, true, 3 * options_.newton_max_iters)) return true;
   ++newton_failures;
   for (std::size_t k = 0; k < na; ++k) y[d.alg[k]] = d.ya_start[k];
   d.jaa_valid = false;
@@ -301,11 +308,10 @@ bool SemiExplicitSystem::solve_algebraic(double t, std::span<double> y) {
   return false;
 }
 
-bool SemiExplicitSystem::explicit_rhs(double t, std::span<const double> y,
-                                      std::span<double> ydot) {
+bool SemiExplicitSystem::explicit_rhs(double t, std::span<const double> y, std::span<double> ydot) {
   auto& d = *impl_;
-  const bool cached = d.cache_valid && d.cache_t == t && std::equal(y.begin(), y.end(),
-                                                                     d.cache_y.begin());
+  const bool cached =
+      d.cache_valid && d.cache_t == t && std::equal(y.begin(), y.end(), d.cache_y.begin());
   if (!cached && !inner_->residual(t, y, d.yp0, d.res)) return false;
   d.cache_valid = false;
   const std::size_t nd = d.diff.size();
@@ -319,8 +325,8 @@ bool SemiExplicitSystem::explicit_rhs(double t, std::span<const double> y,
 // --- forwarding -------------------------------------------------------------
 
 std::size_t SemiExplicitSystem::size() const { return inner_->size(); }
-bool SemiExplicitSystem::residual(double t, std::span<const double> y,
-                                  std::span<const double> yp, std::span<double> res) {
+bool SemiExplicitSystem::residual(double t, std::span<const double> y, std::span<const double> yp,
+                                  std::span<double> res) {
   return inner_->residual(t, y, yp, res);
 }
 const model::SparsityPattern& SemiExplicitSystem::jacobian_pattern() const {
@@ -329,9 +335,8 @@ const model::SparsityPattern& SemiExplicitSystem::jacobian_pattern() const {
 }
 std::uint64_t SemiExplicitSystem::pattern_revision() const { return inner_->pattern_revision(); }
 bool SemiExplicitSystem::has_jacobian() const { return inner_->has_jacobian(); }
-bool SemiExplicitSystem::jacobian(double t, std::span<const double> y,
-                                  std::span<const double> yp, double cj,
-                                  std::span<double> values) {
+bool SemiExplicitSystem::jacobian(double t, std::span<const double> y, std::span<const double> yp,
+                                  double cj, std::span<double> values) {
   if (inner_->pattern_revision() != impl_->revision) rebuild_pattern();
   if (!widened_) return inner_->jacobian(t, y, yp, cj, values);
   auto& d = *impl_;
@@ -359,9 +364,7 @@ model::EventAction SemiExplicitSystem::handle_event(double t, std::span<double> 
   impl_->cache_valid = false;
   return inner_->handle_event(t, y, yp, direction);
 }
-std::vector<std::string> SemiExplicitSystem::output_names() const {
-  return inner_->output_names();
-}
+std::vector<std::string> SemiExplicitSystem::output_names() const { return inner_->output_names(); }
 void SemiExplicitSystem::outputs(double t, std::span<const double> y, std::span<const double> yp,
                                  std::span<double> out) const {
   inner_->outputs(t, y, yp, out);

@@ -13,7 +13,9 @@
 // Explicit form:   y'_d = -A^-1 F_d(t, y, y' = 0)   (A factorised once, sparse LU)
 // Nested solve:    y_a from g(t, y_d, y_a) = 0 by a warm-started modified Newton,
 //                  J_aa = dg/dy_a by coloured forward differences, dense LU,
-//                  refreshed when the iteration stops contracting above round-off.
+//                  refreshed when the iteration stops contracting above round-off;
+//                  if that fails, a full Newton from the warm start; if that fails too,
+//                  solve_algebraic() returns false (recoverable for CVODE).
 // A is taken once at the initial guess as J(cj = 1) - J(cj = 0) (analytic model
 // Jacobian) or by differences in y' (linear in y' by assumption); entries of A
 // in algebraic rows or columns make the constructor throw std::invalid_argument.
@@ -41,8 +43,8 @@ namespace railflex::solvers {
 class SemiExplicitSystem final : public model::DaeSystem {
  public:
   struct Options {
-    std::size_t num_positions = 0;      // m of the layout y = [q (m), v (m), s]; 0: none
-    std::size_t max_fill_block = 400;   // largest block of A whose inverse widens the pattern
+    std::size_t num_positions = 0;     // m of the layout y = [q (m), v (m), s]; 0: none
+    std::size_t max_fill_block = 400;  // largest block of A whose inverse widens the pattern
     // Nested Newton: converged when |dy_a| <= abs + rel |y_a| for every entry, or when it
     // stops contracting below floor (1 + max |y_a|) (the round-off level of g). It is run
     // close to round-off because the integrators difference f: a loosely solved y_a makes
@@ -63,7 +65,8 @@ class SemiExplicitSystem final : public model::DaeSystem {
   std::size_t largest_mass_block() const { return largest_block_; }
 
   // Counters of the nested solve (inner residual calls made by this wrapper).
-  long newton_residuals = 0, newton_iterations = 0, jaa_evaluations = 0, newton_failures = 0;
+  long newton_residuals = 0, newton_iterations = 0, jaa_evaluations = 0, newton_fallbacks = 0,
+       newton_failures = 0;
 
   std::size_t size() const override;
   bool residual(double t, std::span<const double> y, std::span<const double> yp,
@@ -94,6 +97,7 @@ class SemiExplicitSystem final : public model::DaeSystem {
   struct Impl;
   void rebuild_pattern() const;  // after a pattern_revision() change of the inner model
   bool refresh_jaa(double t, std::span<const double> y);
+  bool newton(double t, std::span<double> y, bool full, int max_iters);
 
   std::unique_ptr<model::DaeSystem> inner_;
   Options options_;

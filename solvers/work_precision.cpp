@@ -86,7 +86,7 @@ std::string case_hash(const CompareSpec& spec) {
   for (double t : spec.output_times) key << ',' << t;
   key << '|' << spec.reference_solver << '|' << spec.reference_tol;
   if (spec.atol_ratio != 1.0) key << '|' << spec.atol_ratio;  // (keeps the older cache keys)
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
+  std::uint64_t h = 1469598103934665603ULL;                   // FNV-1a 64
   for (unsigned char ch : key.str()) {
     h ^= ch;
     h *= 1099511628211ULL;

@@ -58,7 +58,7 @@ struct CompareRow {
   // sqrt(mean (c - r)^2) / sqrt(mean (r - mean r)^2): the error over the reference's
   // dynamic part (a wheel force has a large static mean). NaN unless ok.
   double error_rms_dynamic = 0.0;
-  std::string message;                      // why it failed
+  std::string message;  // why it failed
 };
 
 // Position of channel in system.output_names(); throws InputError listing the names.

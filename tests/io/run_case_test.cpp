@@ -166,10 +166,10 @@ TEST_CASE("run case: solver.name takes every integrator; bad solver settings are
   for (const auto& name : railflex::io::solver_names()) {
     INFO(name);
     const bool fixed = railflex::io::is_fixed_step_solver(name);
-    const auto c = load_run_case(
-        write("solver.toml", base_case() + "\n[solver]\nname = \"" + name + "\"\n" +
-                                 (fixed ? "step = 2e-5\nrho_inf = 0.8\n"
-                                        : "rtol = 1e-6\natol = 1e-9\n")));
+    const auto c =
+        load_run_case(write("solver.toml", base_case() + "\n[solver]\nname = \"" + name + "\"\n" +
+                                               (fixed ? "step = 2e-5\nrho_inf = 0.8\n"
+                                                      : "rtol = 1e-6\natol = 1e-9\n")));
     CHECK(c.solver.name == name);
     if (fixed) {
       CHECK(c.solver.step == 2e-5);

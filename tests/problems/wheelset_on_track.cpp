@@ -156,9 +156,7 @@ WheelsetOnTrack::~WheelsetOnTrack() = default;
 std::size_t WheelsetOnTrack::size() const { return static_cast<std::size_t>(2 * impl_->m); }
 std::size_t WheelsetOnTrack::num_positions() const { return static_cast<std::size_t>(impl_->m); }
 int WheelsetOnTrack::num_track_dofs() const { return impl_->nt; }
-const model::SparsityPattern& WheelsetOnTrack::jacobian_pattern() const {
-  return impl_->pattern;
-}
+const model::SparsityPattern& WheelsetOnTrack::jacobian_pattern() const { return impl_->pattern; }
 
 bool WheelsetOnTrack::residual(double t, std::span<const double> y, std::span<const double> yp,
                                std::span<double> res) {
@@ -167,7 +165,7 @@ bool WheelsetOnTrack::residual(double t, std::span<const double> y, std::span<co
   using Map = Eigen::Map<const VectorXd>;
   const Map q(y.data(), m), v(y.data() + m, m), qp(yp.data(), m), vp(yp.data() + m, m);
   Eigen::Map<VectorXd> rq(res.data(), m), rv(res.data() + m, m);
-  rq = qp - v;  // F_q = q' - v
+  rq = qp - v;              // F_q = q' - v
   rv.noalias() = d.M * vp;  // F_v = M v' + C v + K q - f_c - f_0
   rv.noalias() += d.C * v;
   rv.noalias() += d.K * q;
@@ -264,15 +262,14 @@ double WheelsetOnTrack::omega_max(int iterations) const {
   const auto ri = d.pattern.row_idx();
   for (Index c = 0; c < m; ++c)
     for (Index k = cp[c]; k < cp[c + 1]; ++k)
-      if (ri[k] >= m)
-        tr.emplace_back(static_cast<int>(ri[k] - m), static_cast<int>(c), vals[k]);
+      if (ri[k] >= m) tr.emplace_back(static_cast<int>(ri[k] - m), static_cast<int>(c), vals[k]);
   SpMat kt(m, m);
   kt.setFromTriplets(tr.begin(), tr.end());
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu(d.M);
   VectorXd x = VectorXd::Ones(m), z;
   double lambda = 0.0;
   for (int it = 0; it < iterations; ++it) {
-    z = lu.solve(kt * x);  // power iteration on M^-1 K_t
+    z = lu.solve(kt * x);                      // power iteration on M^-1 K_t
     lambda = x.dot(d.M * z) / x.dot(d.M * x);  // Rayleigh quotient in the M inner product
     x = z / z.norm();
   }

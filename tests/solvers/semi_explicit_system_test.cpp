@@ -1,6 +1,8 @@
 // solvers::SemiExplicitSystem: the nested explicit form and the second-order layout built
 // from a residual-only semi-explicit DAE, checked against a model's own hand-written
 // nested form (WheelOnWavyRail) and against IDA's simultaneous solution.
+#include "solvers/semi_explicit_system.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +10,6 @@
 #include "dae_problems.hpp"
 #include "model/dae/benchmarks/wheel_on_wavy_rail.hpp"
 #include "solvers/integrator_factory.hpp"
-#include "solvers/semi_explicit_system.hpp"
 
 using railflex::model::benchmarks::WheelOnWavyRail;
 namespace solvers = railflex::solvers;
@@ -110,10 +111,10 @@ TEST_CASE("the wrapper rejects a DAE that is not semi-explicit") {
   // DampedOscillator is an ODE: fine. A layout that does not match it is rejected.
   solvers::SemiExplicitSystem::Options o;
   o.num_positions = 2;  // the oscillator has 2 unknowns, so 2 positions cannot fit
-  CHECK_THROWS_AS(solvers::SemiExplicitSystem(
-                      std::make_unique<railflex::testing::DampedOscillator>(), o),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      solvers::SemiExplicitSystem(std::make_unique<railflex::testing::DampedOscillator>(), o),
+      std::invalid_argument);
   o.num_positions = 1;
-  CHECK_NOTHROW(solvers::SemiExplicitSystem(
-      std::make_unique<railflex::testing::DampedOscillator>(), o));
+  CHECK_NOTHROW(
+      solvers::SemiExplicitSystem(std::make_unique<railflex::testing::DampedOscillator>(), o));
 }

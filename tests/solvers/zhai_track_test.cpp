@@ -88,8 +88,8 @@ TEST_CASE("Zhai within its stability limit agrees with IDA on a wheelset on the 
   INFO(r1.message << r2.message);
   REQUIRE(r1.status == "ok");
   REQUIRE(r2.status == "ok");
-  INFO("h = " << h1 << ": " << r1.error_rms << " (dyn " << r1.error_rms_dynamic << "), h/2: "
-              << r2.error_rms << " (dyn " << r2.error_rms_dynamic << ")");
+  INFO("h = " << h1 << ": " << r1.error_rms << " (dyn " << r1.error_rms_dynamic
+              << "), h/2: " << r2.error_rms << " (dyn " << r2.error_rms_dynamic << ")");
   // Second order (Zhai 1996): error ratio 4 under halving; [3.2, 5] allows the measured 4.14
   // and rejects first order (2) and a stalled error (1), e.g. a wrong psi/phi or a reference
   // that is not converged. The reference's own error is ~1e-10 (IDA 1e-9 differs from it by
