@@ -25,9 +25,9 @@ build/release/railflex compare "$CASE" --t-end "$T_END" --solvers "$SOLVERS" \
   --tolerances "$TOLS" --steps "$STEPS" --reference "$REFERENCE" \
   --channel w1l_normal_force --out "$OUT" | tee "$OUT.log"
 cp "$OUT/compare.csv" "docs/figures/compare_${NAME}.csv"
-TITLE="$NAME, w1l normal force, ${T_END} s, reference $REFERENCE"
+TITLE="$NAME, w1l normal force, ${T_END} s, ref. $REFERENCE"
 /usr/bin/python3 scripts/plot_compare.py "$OUT/compare.csv" "docs/figures/compare_${NAME}.png" \
   --title "$TITLE" --targets 1e-2,1e-4
 /usr/bin/python3 scripts/plot_compare.py "$OUT/compare.csv" \
   "docs/figures/compare_${NAME}_dynamic.png" --error error_rms_dynamic \
-  --title "$TITLE (error over the dynamic part)" --targets 1e-2,1e-4
+  --title "$NAME, w1l normal force, ${T_END} s: error / dynamic RMS" --targets 1e-2,1e-4
