@@ -36,11 +36,12 @@ std::unique_ptr<model::DaeSystem> build(const CompareSpec& spec, const std::stri
 }
 
 // Integrates a built system; cpu_s is the CPU time of the solve alone.
-Run sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
-           Integrator& integrator, double& cpu_s) {
+// The channel values sampled so far stay in `run` if the solve throws.
+void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
+            Integrator& integrator, double& cpu_s, Run& run) {
   const std::size_t c = find_channel(*system, spec.channel);
   std::vector<double> out(system->output_names().size());
-  Run run;
+  run.values.clear();
   run.values.reserve(spec.output_times.size());
   SolveRequest req;
   req.t_end = spec.t_end;
@@ -59,7 +60,28 @@ Run sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
     throw;
   }
   cpu_s = cpu_seconds() - c0;
-  return run;
+}
+
+// A fixed-step explicit run that failed in the model after its channel had already left the
+// reference by more than the reference's whole range (max - min) diverged: beyond its
+// stability limit the state grows until the model (e.g. the nested contact solve) fails,
+// often before the divergence test of the integrator fires.
+bool diverged_before_failure(const std::string& solver, const std::vector<double>& partial,
+                             const Reference& ref, std::string& why) {
+  const auto traits = make_integrator(solver)->traits();
+  if (traits.adaptive || !traits.needs_explicit_form || partial.empty()) return false;
+  double lo = ref.values.front(), hi = lo, dev = 0.0;
+  for (double r : ref.values) lo = std::min(lo, r), hi = std::max(hi, r);
+  for (std::size_t k = 0; k < partial.size() && k < ref.values.size(); ++k) {
+    const double d = std::abs(partial[k] - ref.values[k]);
+    if (!std::isfinite(d)) return true;
+    dev = std::max(dev, d);
+  }
+  why = fmt::format(
+      "diverged: the channel was off the reference by up to {:.3g}, more than the reference's "
+      "range {:.3g}, before the failure; ",
+      dev, hi - lo);
+  return dev > hi - lo;
 }
 
 bool is_fixed_step(const std::string& solver) {
@@ -121,7 +143,7 @@ Reference compute_reference(const CompareSpec& spec) {
   auto integrator = make_integrator(spec.reference_solver, o);
   Run run;
   try {
-    run = sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s);
+    sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s, run);
   } catch (const IntegrationError& e) {
     throw ModelError(fmt::format("the reference run ({} at {:g}) failed: {}", spec.reference_solver,
                                  spec.reference_tol, e.what()));
@@ -150,10 +172,12 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   o.rtol = setting;
   o.atol = spec.atol_ratio * setting;
   o.fixed_step = setting;
+  Run run;
+  std::string why;
   try {
     auto integrator = make_integrator(solver, o);
     auto system = build(spec, solver);
-    const Run run = sample(spec, std::move(system), *integrator, row.cpu_s);
+    sample(spec, std::move(system), *integrator, row.cpu_s, run);
     row.steps = run.stats.steps;
     row.rhs_evals = run.stats.residual_evals + run.stats.fd_residual_evals;
     row.jac_evals = run.stats.jacobian_evals;
@@ -187,12 +211,16 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.rhs_evals = e.stats().residual_evals + e.stats().fd_residual_evals;
     row.jac_evals = e.stats().jacobian_evals;
     row.message = e.what();
+    if (row.status == "failed" && diverged_before_failure(solver, run.values, ref, why)) {
+      row.status = "unstable";
+      row.message = why + row.message;
+    }
   } catch (const std::invalid_argument& e) {  // the method does not apply to the model
     row.status = "failed";
     row.message = e.what();
   } catch (const ModelError& e) {
-    row.status = "failed";
-    row.message = e.what();
+    row.status = diverged_before_failure(solver, run.values, ref, why) ? "unstable" : "failed";
+    row.message = (row.status == "unstable" ? why : std::string()) + e.what();
   }
   return row;
 }

@@ -141,7 +141,9 @@ TEST_CASE("compare runs every solver on a coupled case file, failed settings kep
     CHECK(std::stod(x[7]) < 1e-3);
   }
   const auto z = row("zhai", "0.005");
-  CHECK(z[2] != "ok");  // recorded, not dropped
+  // Recorded, not dropped, as unstable: the force had left the reference by more than its
+  // whole range before the contact solve failed.
+  CHECK(z[2] == "unstable");
   CHECK(z[7].empty());
   r = compare_cli(args);
   REQUIRE(r.code == 0);
