@@ -8,7 +8,7 @@
 //
 //   railflex compare <case.toml> [--set key=value ...] [--t-end T] [--transient T]
 //       [--solvers ...] [--tolerances ...] [--steps ...] [--reference ida:1e-10]
-//       [--channel w1l_normal_force] [--out DIR] [--no-cache]
+//       [--channel w1l_normal_force] [--out DIR] [--no-cache] [--max-cpu S]
 //
 // Writes DIR/compare.csv (atomically) and caches the reference in DIR/cache/.
 // A case file is loaded and built exactly as `railflex run` does (io/run_case.hpp,
@@ -54,6 +54,7 @@ struct Options {
   double rho_inf = 0.9;
   std::string out = "compare-out";
   bool no_cache = false;
+  double max_cpu = 0.0;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -209,6 +210,9 @@ int run(const Options& o) {
   spec.reference_solver = reference.substr(0, colon);
   spec.reference_tol = positive_list(reference.substr(colon + 1), "--reference").at(0);
   spec.base_options.rho_inf = o.rho_inf;
+  if (!(o.max_cpu >= 0.0) || !std::isfinite(o.max_cpu))
+    throw InputError(fmt::format("option --max-cpu: expected seconds >= 0, got {}", o.max_cpu));
+  spec.max_cpu_s = o.max_cpu;
   spec.base_options.max_steps = 5'000'000;
   const std::filesystem::path out(o.out);
   std::filesystem::create_directories(out);
@@ -261,6 +265,10 @@ const bool registered = railflex::cli::register_command(
       app.add_option("--rho-inf", o->rho_inf, "generalized-alpha rho_inf")->capture_default_str();
       app.add_option("--out", o->out, "output directory")->capture_default_str();
       app.add_flag("--no-cache", o->no_cache, "recompute the reference");
+      app.add_option("--max-cpu", o->max_cpu,
+                     "CPU budget per run [s]; a run past it is stopped and recorded as failed "
+                     "(0: none)")
+          ->capture_default_str();
       return [o] { return run(*o); };
     });
 

@@ -38,7 +38,7 @@ std::unique_ptr<model::DaeSystem> build(const CompareSpec& spec, const std::stri
 // Integrates a built system; cpu_s is the CPU time of the solve alone.
 // The channel values sampled so far stay in `run` if the solve throws.
 void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
-            Integrator& integrator, double& cpu_s, Run& run) {
+            Integrator& integrator, double& cpu_s, Run& run, double budget_s = 0.0) {
   const std::size_t c = find_channel(*system, spec.channel);
   std::vector<double> out(system->output_names().size());
   run.values.clear();
@@ -47,12 +47,12 @@ void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
   req.t_end = spec.t_end;
   req.output_times = spec.output_times;
   for (double& t : req.output_times) t = std::min(t, spec.t_end);  // round-off at the end
+  const double c0 = cpu_seconds();
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     system->outputs(t, y, yp, out);
     run.values.push_back(out[c]);
-    return true;
+    return !(budget_s > 0.0 && cpu_seconds() - c0 > budget_s);
   };
-  const double c0 = cpu_seconds();
   try {
     run.stats = integrator.solve(*system, req).stats;
   } catch (...) {
@@ -177,13 +177,16 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   try {
     auto integrator = make_integrator(solver, o);
     auto system = build(spec, solver);
-    sample(spec, std::move(system), *integrator, row.cpu_s, run);
+    sample(spec, std::move(system), *integrator, row.cpu_s, run, spec.max_cpu_s);
     row.steps = run.stats.steps;
     row.rhs_evals = run.stats.residual_evals + run.stats.fd_residual_evals;
     row.jac_evals = run.stats.jacobian_evals;
     if (run.values.size() != ref.values.size()) {
       row.status = "failed";
-      row.message = "stopped before the last output time";
+      row.message = spec.max_cpu_s > 0.0 && row.cpu_s > spec.max_cpu_s
+                        ? fmt::format("CPU budget of {:g} s exceeded at output {} of {}",
+                                      spec.max_cpu_s, run.values.size(), ref.values.size())
+                        : "stopped before the last output time";
       return row;
     }
     double num = 0.0, den = 0.0, mx = 0.0, mean = 0.0, var = 0.0;

@@ -38,6 +38,9 @@ struct CompareSpec {
   // the case's solver.atol / solver.rtol, since their unknowns are ~1e-4 m).
   double atol_ratio = 1.0;
   IntegratorOptions base_options;   // everything else (linear solver, rho_inf, ...)
+  // CPU budget of one run [s] (0: none): a run still going at an output time past it is
+  // stopped and recorded as `failed` ("CPU budget exceeded"). Not applied to the reference.
+  double max_cpu_s = 0.0;
   std::filesystem::path cache_dir;  // empty: no cache
 };
 

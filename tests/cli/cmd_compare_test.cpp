@@ -81,6 +81,7 @@ TEST_CASE("compare rejects bad input with exit code 2 and names the option") {
       {"--problem oscillator --rho-inf 2", "--rho-inf"},
       {"no_such_case.toml", "no_such_case.toml"},
       {"--problem oscillator --set run.speed=1", "--set"},
+      {"--problem oscillator --max-cpu -1", "--max-cpu"},
   };
   for (const auto& c : cases) {
     const auto r = compare_cli(std::string(c.args) + " --out " +
@@ -148,5 +149,21 @@ TEST_CASE("compare runs every solver on a coupled case file, failed settings kep
   r = compare_cli(args);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Contains("cached"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("compare stops a run past its CPU budget and records it as failed") {
+  const auto dir = std::filesystem::temp_directory_path() / "railflex_compare_budget_test";
+  std::filesystem::remove_all(dir);
+  // 50-mass chain, 2 s of RK4 at 1e-6 s: 2e6 steps (> 1 s of CPU) against a 0.02 s budget.
+  const auto r = compare_cli("--problem chain --masses 50 --solvers rk4 --steps 1e-6 "
+                             "--max-cpu 0.02 --out " +
+                             dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const auto rows = read_csv(dir / "compare.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[1][2] == "failed");
+  CHECK_THAT(r.out, Contains("CPU budget of 0.02 s exceeded"));
   std::filesystem::remove_all(dir);
 }
