@@ -145,6 +145,9 @@ int run(const Options& o) {
     spec.base_options = railflex::run::integrator_options(c.solver);
     spec.base_options.max_step = 0.0;  // the setting alone controls the step
     spec.atol_ratio = c.solver.atol / c.solver.rtol;
+    // Per-unknown atol of the case (velocities: solver.atol_velocity), scaled with the setting.
+    for (double a : railflex::run::integrator_options(c.solver, *probe).atol_vector)
+      spec.atol_scale.push_back(a / c.solver.rtol);
     if (o.reference.empty()) reference = "ida:1e-10";
   } else if (o.problem == "oscillator") {
     spec.make_system = [] { return std::make_unique<bm::MassSpringChain>(1); };

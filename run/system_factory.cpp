@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "model/common/errors.hpp"
 #include "solvers/integrator_factory.hpp"
 #include "solvers/semi_explicit_system.hpp"
@@ -121,6 +123,23 @@ std::unique_ptr<model::DaeSystem> for_integrator(std::unique_ptr<model::DaeSyste
   return std::make_unique<solvers::SemiExplicitSystem>(std::move(system), o);
 }
 
+solvers::IntegratorOptions integrator_options(const io::SolverSettings& s,
+                                              const model::DaeSystem& system) {
+  solvers::IntegratorOptions o = integrator_options(s);
+#ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
+  const model::DaeSystem* inner = &system;
+  if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
+    inner = &w->inner();
+  if (const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(inner)) {
+    const double atol_v = s.atol_velocity > 0.0 ? s.atol_velocity : s.atol * 2.0 * M_PI * 1000.0;
+    o.atol_vector.assign(system.size(), s.atol);
+    for (int i = vts->num_q(); i < 2 * vts->num_q(); ++i)
+      o.atol_vector[static_cast<std::size_t>(i)] = atol_v;
+  }
+#endif
+  return o;
+}
+
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   solvers::IntegratorOptions o;
   o.rtol = s.rtol;
@@ -129,6 +148,8 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   o.max_order = s.max_order;
   o.fixed_step = s.step;
   o.rho_inf = s.rho_inf;
+  o.error_control = s.error_test == "all" ? solvers::ErrorControl::ExcludeIndex2
+                                          : solvers::ErrorControl::ExcludeAlgebraic;
   o.linear_solver = s.linear_solver == "dense" ? solvers::LinearSolverKind::Dense
                     : s.linear_solver == "klu" ? solvers::LinearSolverKind::Klu
                                                : solvers::LinearSolverKind::Auto;

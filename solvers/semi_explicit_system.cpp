@@ -334,6 +334,9 @@ const model::SparsityPattern& SemiExplicitSystem::jacobian_pattern() const {
   return widened_ ? impl_->pattern : inner_->jacobian_pattern();
 }
 std::uint64_t SemiExplicitSystem::pattern_revision() const { return inner_->pattern_revision(); }
+void SemiExplicitSystem::prepare_jacobian(double t, std::span<const double> y) {
+  inner_->prepare_jacobian(t, y);
+}
 bool SemiExplicitSystem::has_jacobian() const { return inner_->has_jacobian(); }
 bool SemiExplicitSystem::jacobian(double t, std::span<const double> y, std::span<const double> yp,
                                   double cj, std::span<double> values) {

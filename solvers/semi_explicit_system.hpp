@@ -73,6 +73,7 @@ class SemiExplicitSystem final : public model::DaeSystem {
                 std::span<double> res) override;
   const model::SparsityPattern& jacobian_pattern() const override;
   std::uint64_t pattern_revision() const override;
+  void prepare_jacobian(double t, std::span<const double> y) override;
   bool has_jacobian() const override;
   bool jacobian(double t, std::span<const double> y, std::span<const double> yp, double cj,
                 std::span<double> values) override;

@@ -108,6 +108,10 @@ std::string case_hash(const CompareSpec& spec) {
   for (double t : spec.output_times) key << ',' << t;
   key << '|' << spec.reference_solver << '|' << spec.reference_tol;
   if (spec.atol_ratio != 1.0) key << '|' << spec.atol_ratio;  // (keeps the older cache keys)
+  if (!spec.atol_scale.empty()) {
+    key << "|atol";
+    for (double a : spec.atol_scale) key << ',' << a;
+  }
   std::uint64_t h = 1469598103934665603ULL;                   // FNV-1a 64
   for (unsigned char ch : key.str()) {
     h ^= ch;
@@ -139,6 +143,8 @@ Reference compute_reference(const CompareSpec& spec) {
   IntegratorOptions o = spec.base_options;
   o.rtol = spec.reference_tol;
   o.atol = spec.atol_ratio * spec.reference_tol;
+  o.atol_vector.clear();
+  for (double a : spec.atol_scale) o.atol_vector.push_back(a * spec.reference_tol);
   o.fixed_step = spec.reference_tol;  // a fixed-step reference takes the value as its step
   auto integrator = make_integrator(spec.reference_solver, o);
   Run run;
@@ -171,6 +177,8 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   IntegratorOptions o = spec.base_options;
   o.rtol = setting;
   o.atol = spec.atol_ratio * setting;
+  o.atol_vector.clear();
+  for (double a : spec.atol_scale) o.atol_vector.push_back(a * setting);
   o.fixed_step = setting;
   Run run;
   std::string why;

@@ -37,6 +37,9 @@ struct CompareSpec {
   // Adaptive settings: rtol = tol, atol = atol_ratio * tol (1: atol = rtol; coupled cases use
   // the case's solver.atol / solver.rtol, since their unknowns are ~1e-4 m).
   double atol_ratio = 1.0;
+  // If not empty: per-unknown absolute tolerances atol_i = atol_scale[i] * tol (e.g. the
+  // case's atol vector over its rtol: velocities get a larger atol than displacements).
+  std::vector<double> atol_scale;
   IntegratorOptions base_options;   // everything else (linear solver, rho_inf, ...)
   // CPU budget of one run [s] (0: none): a run still going at an output time past it is
   // stopped and recorded as `failed` ("CPU budget exceeded"). Not applied to the reference.
