@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "io/case_file.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "model/dae/benchmarks/bari_wheelset.hpp"
@@ -121,13 +122,22 @@ int run(const Options& o) {
       case_t_end = o.t_end;
     }
     // The error skips the case's transient when it is at most half the run (else none).
-    const double case_transient = railflex::io::load_run_case(o.case_file, o.set).run.transient;
-    const double run_length =
-        case_t_end ? *case_t_end : railflex::io::load_run_case(o.case_file, o.set).run.t_end;
+    double case_transient = 0.0, run_length = 0.0;
+    {
+      // run.transient and run.t_end as written (with --set), before the full check, which
+      // needs the transient shortened for a short --t-end.
+      auto raw = railflex::io::CaseFile::load(o.case_file);
+      raw.apply_overrides(o.set);
+      if (const auto r = raw.root().optional_table("run")) {
+        case_transient = r->number_or("transient", 0.0);
+        run_length = r->number_or("t_end", 0.0);
+      }
+    }
+    if (case_t_end) run_length = *case_t_end;
     transient = o.transient >= 0.0                   ? o.transient
                 : case_transient <= 0.5 * run_length ? case_transient
                                                      : 0.0;
-    if (!(transient < run_length))
+    if (run_length > 0.0 && !(transient < run_length))
       throw InputError(fmt::format("option --transient: {} s must be shorter than the run ({} s)",
                                    transient, run_length));
     auto set = o.set;
