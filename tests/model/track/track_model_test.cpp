@@ -23,8 +23,12 @@ namespace {
 
 const char* kPreset = RAILFLEX_SOURCE_DIR "/cases/tracks/zhai-ballasted-0.6.toml";
 
+// The preset without its (chosen) rail material damping: the tests below check Zhai's model
+// as published, whose rail is undamped; the damping has its own test.
 TrackParams preset(const std::vector<std::string>& overrides = {}) {
-  return railflex::io::read_track_file(kPreset, overrides);
+  std::vector<std::string> o{"rail.loss_factor=0.0"};
+  o.insert(o.end(), overrides.begin(), overrides.end());
+  return railflex::io::read_track_file(kPreset, o);
 }
 
 // First-branch simply supported Timoshenko frequency of a span L (Hz), from
@@ -78,8 +82,8 @@ TEST_CASE("track: rail on dense supports matches a beam on a Winkler foundation"
                                ov("subgrade.kz", base.subgrade.k * scale),
                                "ballast.shear_k=0.0",
                                "ends.damping_zone_length=1.0"};
-    // Euler-Bernoulli limit: a very large shear coefficient makes Phi ~ 1e-7.
-    if (!shear) o.push_back("rail.shear_coefficient_vertical=1e5");
+    // The Euler-Bernoulli rail option (Phi = 0, no rotary inertia).
+    if (!shear) o.push_back("rail.beam=euler-bernoulli");
     const TrackModel t(preset(o));
     Eigen::VectorXd f = Eigen::VectorXd::Zero(t.size());
     const double xc = central_sleeper_x(t);
