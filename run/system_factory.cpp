@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "model/common/errors.hpp"
+#include "solvers/integrator_factory.hpp"
+#include "solvers/semi_explicit_system.hpp"
 
 #ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
 #include "io/profile_files.hpp"
@@ -66,7 +68,24 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase& c) {
   return std::make_unique<model::VehicleTrackSystem>(system_config(c));
 }
 
+SystemMaker system_maker(const io::RunCase& c) {
+  auto config = std::make_shared<const model::SystemConfig>(system_config(c));
+  return [config](const std::string& solver) {
+    return for_integrator(std::make_unique<model::VehicleTrackSystem>(*config), solver);
+  };
+}
+
+namespace {
+std::size_t positions_of(const model::DaeSystem& system) {
+  if (const auto* v = dynamic_cast<const model::VehicleTrackSystem*>(&system))
+    return static_cast<std::size_t>(v->num_q());
+  return system.num_positions();
+}
+}  // namespace
+
 std::vector<std::string> channel_units(const model::DaeSystem& system) {
+  if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
+    return channel_units(w->inner());
   if (const auto* v = dynamic_cast<const model::VehicleTrackSystem*>(&system))
     return v->output_units();
   return {};
@@ -82,13 +101,36 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase&) {
 }
 
 std::vector<std::string> channel_units(const model::DaeSystem&) { return {}; }
+
+SystemMaker system_maker(const io::RunCase& c) {
+  make_system(c);  // throws the message above
+  return {};
+}
+
+namespace {
+std::size_t positions_of(const model::DaeSystem& system) { return system.num_positions(); }
+}  // namespace
 #endif
+
+std::unique_ptr<model::DaeSystem> for_integrator(std::unique_ptr<model::DaeSystem> system,
+                                                 const std::string& solver) {
+  const auto traits = solvers::make_integrator(solver)->traits();
+  const bool explicit_missing = traits.needs_explicit_form && !system->has_explicit_form();
+  const bool layout_missing = traits.needs_second_order && system->num_positions() == 0;
+  if (!explicit_missing && !layout_missing) return system;
+  solvers::SemiExplicitSystem::Options o;
+  o.num_positions = positions_of(*system);
+  return std::make_unique<solvers::SemiExplicitSystem>(std::move(system), o);
+}
 
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& s,
                                               const model::DaeSystem& system) {
   solvers::IntegratorOptions o = integrator_options(s);
 #ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
-  if (const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(&system)) {
+  const model::DaeSystem* inner = &system;
+  if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
+    inner = &w->inner();
+  if (const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(inner)) {
     const double atol_v = s.atol_velocity > 0.0 ? s.atol_velocity : s.atol * 2.0 * M_PI * 1000.0;
     o.atol_vector.assign(system.size(), s.atol);
     for (int i = vts->num_q(); i < 2 * vts->num_q(); ++i)
@@ -104,6 +146,8 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   o.atol = s.atol;
   o.max_step = s.max_step;
   o.max_order = s.max_order;
+  o.fixed_step = s.step;
+  o.rho_inf = s.rho_inf;
   o.error_control = s.error_test == "all" ? solvers::ErrorControl::ExcludeIndex2
                                           : solvers::ErrorControl::ExcludeAlgebraic;
   o.linear_solver = s.linear_solver == "dense" ? solvers::LinearSolverKind::Dense

@@ -31,23 +31,57 @@ struct Run {
   std::vector<double> values;
   SolverStatistics stats;
 };
-Run sample(const CompareSpec& spec, Integrator& integrator) {
-  auto system = spec.make_system();
+std::unique_ptr<model::DaeSystem> build(const CompareSpec& spec, const std::string& solver) {
+  return spec.make_system_for ? spec.make_system_for(solver) : spec.make_system();
+}
+
+// Integrates a built system; cpu_s is the CPU time of the solve alone.
+// The channel values sampled so far stay in `run` if the solve throws.
+void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
+            Integrator& integrator, double& cpu_s, Run& run, double budget_s = 0.0) {
   const std::size_t c = find_channel(*system, spec.channel);
   std::vector<double> out(system->output_names().size());
-  Run run;
+  run.values.clear();
   run.values.reserve(spec.output_times.size());
   SolveRequest req;
   req.t_end = spec.t_end;
   req.output_times = spec.output_times;
   for (double& t : req.output_times) t = std::min(t, spec.t_end);  // round-off at the end
+  const double c0 = cpu_seconds();
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     system->outputs(t, y, yp, out);
     run.values.push_back(out[c]);
-    return true;
+    return !(budget_s > 0.0 && cpu_seconds() - c0 > budget_s);
   };
-  run.stats = integrator.solve(*system, req).stats;
-  return run;
+  try {
+    run.stats = integrator.solve(*system, req).stats;
+  } catch (...) {
+    cpu_s = cpu_seconds() - c0;
+    throw;
+  }
+  cpu_s = cpu_seconds() - c0;
+}
+
+// A fixed-step explicit run that failed in the model after its channel had already left the
+// reference by more than the reference's whole range (max - min) diverged: beyond its
+// stability limit the state grows until the model (e.g. the nested contact solve) fails,
+// often before the divergence test of the integrator fires.
+bool diverged_before_failure(const std::string& solver, const std::vector<double>& partial,
+                             const Reference& ref, std::string& why) {
+  const auto traits = make_integrator(solver)->traits();
+  if (traits.adaptive || !traits.needs_explicit_form || partial.empty()) return false;
+  double lo = ref.values.front(), hi = lo, dev = 0.0;
+  for (double r : ref.values) lo = std::min(lo, r), hi = std::max(hi, r);
+  for (std::size_t k = 0; k < partial.size() && k < ref.values.size(); ++k) {
+    const double d = std::abs(partial[k] - ref.values[k]);
+    if (!std::isfinite(d)) return true;
+    dev = std::max(dev, d);
+  }
+  why = fmt::format(
+      "diverged: the channel was off the reference by up to {:.3g}, more than the reference's "
+      "range {:.3g}, before the failure; ",
+      dev, hi - lo);
+  return dev > hi - lo;
 }
 
 bool is_fixed_step(const std::string& solver) {
@@ -73,7 +107,12 @@ std::string case_hash(const CompareSpec& spec) {
       << spec.output_times.size();
   for (double t : spec.output_times) key << ',' << t;
   key << '|' << spec.reference_solver << '|' << spec.reference_tol;
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
+  if (spec.atol_ratio != 1.0) key << '|' << spec.atol_ratio;  // (keeps the older cache keys)
+  if (!spec.atol_scale.empty()) {
+    key << "|atol";
+    for (double a : spec.atol_scale) key << ',' << a;
+  }
+  std::uint64_t h = 1469598103934665603ULL;                   // FNV-1a 64
   for (unsigned char ch : key.str()) {
     h ^= ch;
     h *= 1099511628211ULL;
@@ -102,18 +141,19 @@ Reference compute_reference(const CompareSpec& spec) {
     }
   }
   IntegratorOptions o = spec.base_options;
-  o.rtol = o.atol = spec.reference_tol;
+  o.rtol = spec.reference_tol;
+  o.atol = spec.atol_ratio * spec.reference_tol;
+  o.atol_vector.clear();
+  for (double a : spec.atol_scale) o.atol_vector.push_back(a * spec.reference_tol);
   o.fixed_step = spec.reference_tol;  // a fixed-step reference takes the value as its step
   auto integrator = make_integrator(spec.reference_solver, o);
-  const double c0 = cpu_seconds();
   Run run;
   try {
-    run = sample(spec, *integrator);
+    sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s, run);
   } catch (const IntegrationError& e) {
     throw ModelError(fmt::format("the reference run ({} at {:g}) failed: {}", spec.reference_solver,
                                  spec.reference_tol, e.what()));
   }
-  ref.cpu_s = cpu_seconds() - c0;
   if (run.values.size() != spec.output_times.size())
     throw ModelError("the reference run stopped before the last output time");
   ref.values = std::move(run.values);
@@ -133,30 +173,40 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   CompareRow row;
   row.solver = solver;
   row.setting = setting;
-  row.error_rms = row.error_max = kNaN;
+  row.error_rms = row.error_max = row.error_rms_dynamic = kNaN;
   IntegratorOptions o = spec.base_options;
-  o.rtol = o.atol = setting;
+  o.rtol = setting;
+  o.atol = spec.atol_ratio * setting;
+  o.atol_vector.clear();
+  for (double a : spec.atol_scale) o.atol_vector.push_back(a * setting);
   o.fixed_step = setting;
-  const double c0 = cpu_seconds();
+  Run run;
+  std::string why;
   try {
     auto integrator = make_integrator(solver, o);
-    const Run run = sample(spec, *integrator);
-    row.cpu_s = cpu_seconds() - c0;
+    auto system = build(spec, solver);
+    sample(spec, std::move(system), *integrator, row.cpu_s, run, spec.max_cpu_s);
     row.steps = run.stats.steps;
     row.rhs_evals = run.stats.residual_evals + run.stats.fd_residual_evals;
     row.jac_evals = run.stats.jacobian_evals;
     if (run.values.size() != ref.values.size()) {
       row.status = "failed";
-      row.message = "stopped before the last output time";
+      row.message = spec.max_cpu_s > 0.0 && row.cpu_s > spec.max_cpu_s
+                        ? fmt::format("CPU budget of {:g} s exceeded at output {} of {}",
+                                      spec.max_cpu_s, run.values.size(), ref.values.size())
+                        : "stopped before the last output time";
       return row;
     }
-    double num = 0.0, den = 0.0, mx = 0.0;
+    double num = 0.0, den = 0.0, mx = 0.0, mean = 0.0, var = 0.0;
     for (std::size_t k = 0; k < ref.values.size(); ++k) {
       const double d = run.values[k] - ref.values[k];
       num += d * d;
       den += ref.values[k] * ref.values[k];
       mx = std::max(mx, std::abs(d));
+      mean += ref.values[k];
     }
+    mean /= static_cast<double>(ref.values.size());
+    for (double r : ref.values) var += (r - mean) * (r - mean);
     if (!std::isfinite(num)) {
       row.status = "unstable";
       row.message = "non-finite output";
@@ -165,20 +215,23 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.status = "ok";
     row.error_rms = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
     row.error_max = mx;
+    row.error_rms_dynamic = var > 0 ? std::sqrt(num / var) : kNaN;
   } catch (const IntegrationError& e) {
-    row.cpu_s = cpu_seconds() - c0;
     row.status = e.flag() == kUnstableFlag ? "unstable" : "failed";
     row.steps = e.stats().steps;
     row.rhs_evals = e.stats().residual_evals + e.stats().fd_residual_evals;
     row.jac_evals = e.stats().jacobian_evals;
     row.message = e.what();
+    if (row.status == "failed" && diverged_before_failure(solver, run.values, ref, why)) {
+      row.status = "unstable";
+      row.message = why + row.message;
+    }
   } catch (const std::invalid_argument& e) {  // the method does not apply to the model
     row.status = "failed";
     row.message = e.what();
   } catch (const ModelError& e) {
-    row.cpu_s = cpu_seconds() - c0;
-    row.status = "failed";
-    row.message = e.what();
+    row.status = diverged_before_failure(solver, run.values, ref, why) ? "unstable" : "failed";
+    row.message = (row.status == "unstable" ? why : std::string()) + e.what();
   }
   return row;
 }
@@ -198,12 +251,14 @@ std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& re
 
 void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows) {
   std::ostringstream s;
-  s << "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max\n";
+  s << "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,"
+       "error_rms_dynamic\n";
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6e}", v) : std::string(); };
   for (const auto& r : rows)
     s << r.solver << ',' << fmt::format("{:g}", r.setting) << ',' << r.status << ','
       << fmt::format("{:.6f}", r.cpu_s) << ',' << r.steps << ',' << r.rhs_evals << ','
-      << r.jac_evals << ',' << num(r.error_rms) << ',' << num(r.error_max) << '\n';
+      << r.jac_evals << ',' << num(r.error_rms) << ',' << num(r.error_max) << ','
+      << num(r.error_rms_dynamic) << '\n';
   io::write_file_atomically(path, s.str());
 }
 

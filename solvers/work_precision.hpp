@@ -4,7 +4,8 @@
 //
 //   error_rms = sqrt(mean (c - r)^2) / sqrt(mean r^2),   error_max = max |c - r|
 //
-// (c: the run's channel, r: the reference's, at the same output times). The
+// (c: the run's channel, r: the reference's, at the same output times). CPU time
+// (std::clock) covers the integration only, not the construction of the system. The
 // reference is computed once per case and cached on disk as
 // <cache_dir>/reference-<hash>.csv, the hash (FNV-1a 64) taken over the case key,
 // channel, times and reference settings. Failed and unstable runs are kept as rows.
@@ -21,6 +22,9 @@ namespace railflex::solvers {
 
 struct CompareSpec {
   std::function<std::unique_ptr<model::DaeSystem>()> make_system;  // a fresh system per run
+  // If set, used instead of make_system: a fresh system for the named integrator (e.g. the
+  // coupled model wrapped in SemiExplicitSystem for the ODE and second-order methods).
+  std::function<std::unique_ptr<model::DaeSystem>(const std::string& solver)> make_system_for;
   std::string case_key;  // text identifying the case (problem, parameters) for the cache
   std::string channel;   // output name, with or without its " [unit]"
   double t_end = 0.0;
@@ -30,7 +34,16 @@ struct CompareSpec {
   std::vector<double> steps;       // settings of fixed-step solvers [s]
   std::string reference_solver = "ida";
   double reference_tol = 1e-10;
+  // Adaptive settings: rtol = tol, atol = atol_ratio * tol (1: atol = rtol; coupled cases use
+  // the case's solver.atol / solver.rtol, since their unknowns are ~1e-4 m).
+  double atol_ratio = 1.0;
+  // If not empty: per-unknown absolute tolerances atol_i = atol_scale[i] * tol (e.g. the
+  // case's atol vector over its rtol: velocities get a larger atol than displacements).
+  std::vector<double> atol_scale;
   IntegratorOptions base_options;   // everything else (linear solver, rho_inf, ...)
+  // CPU budget of one run [s] (0: none): a run still going at an output time past it is
+  // stopped and recorded as `failed` ("CPU budget exceeded"). Not applied to the reference.
+  double max_cpu_s = 0.0;
   std::filesystem::path cache_dir;  // empty: no cache
 };
 
@@ -48,7 +61,10 @@ struct CompareRow {
   double cpu_s = 0.0;
   long steps = 0, rhs_evals = 0, jac_evals = 0;
   double error_rms = 0.0, error_max = 0.0;  // NaN unless ok
-  std::string message;                      // why it failed
+  // sqrt(mean (c - r)^2) / sqrt(mean (r - mean r)^2): the error over the reference's
+  // dynamic part (a wheel force has a large static mean). NaN unless ok.
+  double error_rms_dynamic = 0.0;
+  std::string message;  // why it failed
 };
 
 // Position of channel in system.output_names(); throws InputError listing the names.
@@ -60,7 +76,8 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
                    double setting);
 std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& ref,
                                     const std::function<void(const CompareRow&)>& progress = {});
-// compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max
+// compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,
+// error_rms_dynamic
 void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows);
 
 }  // namespace railflex::solvers
