@@ -281,6 +281,7 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
   // Rigid wheelset pose and rates.
   double py = q[d[0]], pz = q[d[1]], proll = q[d[2]], pyaw = q[d[3]];
   double vy = v[d[0]], vz = v[d[1]], vroll = v[d[2]], vyaw = v[d[3]], vspin = val(v, d[4]);
+  double vx = 0.0;  // longitudinal rim velocity of the modes (rigid: constant speed only)
   // Dummy of this wheel (paper, Zhong et al. 2016, sec. 2.2): rim motion u = sum eta_j Phi_j^rim
   // at the contact-section point r_c; the dummy rotates by theta and translates by
   // u - theta x r_c so that its rim point moves by u.
@@ -300,7 +301,8 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
     const Vec3 th = u.tail<3>(), thd = ud.tail<3>();
     const Vec3 tr = u.head<3>() - th.cross(rc), trd = ud.head<3>() - thd.cross(rc);
     py += tr.y(), pz += tr.z(), proll += th.x(), pyaw += th.z();
-    vy += trd.y(), vz += trd.z(), vroll += thd.x(), vyaw += thd.z(), vspin += thd.y();
+    vx += trd.x(), vy += trd.y(), vz += trd.z(), vroll += thd.x(), vyaw += thd.z(),
+        vspin += thd.y();
   }
   // Rail surface: FE rail section (or rigid rail) + irregularity at the wheelset's position.
   RailPose rail;
@@ -338,7 +340,9 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
   const Vec3 axis(-std::sin(pyaw) * std::cos(proll), std::cos(pyaw) * std::cos(proll),
                   std::sin(proll));
   const Vec3 omega = Vec3(vroll, 0, vyaw) + (-V / pair.r0 + vspin) * axis;
-  const MaterialPointMotion wheel = material_point_motion(Vec3(V, vy, vz), omega, arm);
+  // The rim's longitudinal modal velocity (bending in the x-y plane) enters the creepage as the
+  // longitudinal creep force's virtual work enters the modal forces (phi_x F_x below).
+  const MaterialPointMotion wheel = material_point_motion(Vec3(V + vx, vy, vz), omega, arm);
   const double sg = side ? 1.0 : -1.0;
   const Vec3 rail_axis(0.0, sg * pair.rail_y + rail.lateral - rail_drop * rail.torsion,
                        rail_drop + rail.vertical + sg * pair.rail_y * rail.torsion);

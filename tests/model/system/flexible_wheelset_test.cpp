@@ -145,3 +145,38 @@ TEST_CASE("forced wheel lift: loss-of-contact event and recovery", "[system][eve
   // The run continues after the impacts: it reached the end time.
   CHECK_THAT(res.t, WithinAbs(req.t_end, 1e-12));
 }
+
+TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is passive)",
+          "[system][modes]") {
+  // Steady rolling at 300 km/h with creep forces and no excitation: every mode is damped by its
+  // modal damping and by the creep forces (linear Kalker acts as a viscous damper, f11/V on the
+  // longitudinal rim velocity). A rim velocity left out of the creepage while its creep force
+  // still does work on the mode made the third bending mode (360 Hz) self-excite from a kick
+  // of 1e-6 into a +-5 kN limit cycle; here a kick of each mode must decay.
+  auto cfg = test::rigid_track_config(83.333);
+  cfg.vehicle =
+      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
+  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  cfg.wheelset.model = model::WheelsetModel::kFull;
+  cfg.wheelset.modal = crh_modes();
+  model::VehicleTrackSystem sys(cfg);
+  std::vector<double> y(sys.size()), yp(sys.size());
+  sys.initial_guess(y, yp);
+  for (int j = 0; j < sys.num_modes_per_wheelset(); ++j)
+    y[static_cast<std::size_t>(sys.num_q() + sys.modal_index(1, j))] += 1e-3;  // modal velocity
+  sys.set_initial_state(y);
+  const auto names = sys.output_names();
+  const int ch =
+      static_cast<int>(std::find(names.begin(), names.end(), "w1l_normal_force") - names.begin());
+  const auto f = run(sys, 0.2, ch);
+  double early = 0, late = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    (i < f.size() / 2 ? early : late) =
+        std::max(i < f.size() / 2 ? early : late, std::abs(f[i] - f.back()));
+  INFO("max deviation from the final force: first half " << early << " N, second half " << late
+                                                          << " N");
+  // Decay: the second half deviates less than a third of the first (measured 9.5 N -> 1.4 N;
+  // the self-excited mode grew instead, to kN), and stays within 5 N of steady rolling.
+  CHECK(late < early / 3);
+  CHECK(late < 5.0);
+}
