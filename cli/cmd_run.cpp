@@ -73,8 +73,8 @@ int run(const RunOptions& o) {
     return 0;
   }
   auto system = rr::for_integrator(rr::make_system(c), c.solver.name);
-  auto integrator = railflex::solvers::make_integrator(c.solver.name,
-                                                       rr::integrator_options(c.solver, *system));
+  auto integrator =
+      railflex::solvers::make_integrator(c.solver.name, rr::integrator_options(c.solver, *system));
   rr::DriverOptions d;
   d.out_dir = o.out;
   d.t_end = system->initial_time() + c.run.t_end;

@@ -112,7 +112,7 @@ std::string case_hash(const CompareSpec& spec) {
     key << "|atol";
     for (double a : spec.atol_scale) key << ',' << a;
   }
-  std::uint64_t h = 1469598103934665603ULL;                   // FNV-1a 64
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
   for (unsigned char ch : key.str()) {
     h ^= ch;
     h *= 1099511628211ULL;

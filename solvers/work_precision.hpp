@@ -40,7 +40,7 @@ struct CompareSpec {
   // If not empty: per-unknown absolute tolerances atol_i = atol_scale[i] * tol (e.g. the
   // case's atol vector over its rtol: velocities get a larger atol than displacements).
   std::vector<double> atol_scale;
-  IntegratorOptions base_options;   // everything else (linear solver, rho_inf, ...)
+  IntegratorOptions base_options;  // everything else (linear solver, rho_inf, ...)
   // CPU budget of one run [s] (0: none): a run still going at an output time past it is
   // stopped and recorded as `failed` ("CPU budget exceeded"). Not applied to the reference.
   double max_cpu_s = 0.0;

@@ -46,7 +46,8 @@ void validate(const TrackParams& p) {
   non_negative(r.centroid_height, "rail.centroid_height", "a height in m");
   non_negative(r.height, "rail.height", "a rail height in m");
   if (r.height > 0.0 && r.height <= r.centroid_height)
-    throw InputError("rail.height must exceed rail.centroid_height (the axis lies inside the rail)");
+    throw InputError(
+        "rail.height must exceed rail.centroid_height (the axis lies inside the rail)");
   positive(p.rail_half_spacing, "rail.half_spacing", "a lateral distance in m");
   non_negative(p.rail_loss_factor, "rail.loss_factor", "a loss factor");
   positive(p.rail_loss_frequency, "rail.loss_frequency", "a frequency in Hz");

@@ -156,9 +156,10 @@ TEST_CASE("compare stops a run past its CPU budget and records it as failed") {
   const auto dir = std::filesystem::temp_directory_path() / "railflex_compare_budget_test";
   std::filesystem::remove_all(dir);
   // 50-mass chain, 2 s of RK4 at 1e-6 s: 2e6 steps (> 1 s of CPU) against a 0.02 s budget.
-  const auto r = compare_cli("--problem chain --masses 50 --solvers rk4 --steps 1e-6 "
-                             "--max-cpu 0.02 --out " +
-                             dir.string());
+  const auto r = compare_cli(
+      "--problem chain --masses 50 --solvers rk4 --steps 1e-6 "
+      "--max-cpu 0.02 --out " +
+      dir.string());
   INFO(r.out);
   REQUIRE(r.code == 0);
   const auto rows = read_csv(dir / "compare.csv");

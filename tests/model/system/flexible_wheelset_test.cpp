@@ -174,7 +174,7 @@ TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is pass
     (i < f.size() / 2 ? early : late) =
         std::max(i < f.size() / 2 ? early : late, std::abs(f[i] - f.back()));
   INFO("max deviation from the final force: first half " << early << " N, second half " << late
-                                                          << " N");
+                                                         << " N");
   // Decay: the second half deviates less than a third of the first (measured 9.5 N -> 1.4 N;
   // the self-excited mode grew instead, to kN), and stays within 5 N of steady rolling.
   CHECK(late < early / 3);
