@@ -130,7 +130,7 @@ struct VehicleTrackSystem::Impl {
   int static_iters = 0;
   double static_res = 0;
   // Scratch (allocated once).
-  mutable Eigen::VectorXd tmp, ywork;
+  mutable Eigen::VectorXd ywork;
   mutable std::array<Eigen::VectorXd, 2> fl;  // local forces (base, perturbed)
   mutable std::array<std::array<double, 8>, 2> gl;
   // Extra contact points (docs/coupled-model.md, "Contact events"): per wheel and point
@@ -161,7 +161,6 @@ struct VehicleTrackSystem::Impl {
   long dropped_loaded = 0;  // loaded points given up for a closer extra point (overflow)
   mutable std::array<std::array<double, kRailPointDofs>, 2> frl;  // rail forces (base, perturbed)
   mutable std::array<std::array<int, kRailPointDofs>, 2> drl;     // their rail DOFs
-  mutable std::vector<double> ywork_p;                            // y' scratch (zeros) for statics
 
   explicit Impl(const SystemConfig& config)
       : cfg(config),
@@ -542,8 +541,7 @@ void VehicleTrackSystem::Impl::build() {
             {nq + it.row(), col_off + it.col(), dyp ? 0.0 : it.value(), dyp ? it.value() : 0.0});
   };
   add_linear(stiff, 0, false), add_linear(damp, nq, false), add_linear(mass, nq, true);
-  tmp.resize(nq), ywork.resize(n);
-  ywork_p.assign(static_cast<std::size_t>(n), 0.0);
+  ywork.resize(n);
   fl[0].resize(static_cast<Eigen::Index>(vrows[0].size()));
   fl[1].resize(static_cast<Eigen::Index>(vrows[0].size()));
   move_windows(0.0, true);

@@ -1,8 +1,6 @@
 // `railflex compare`: compare.csv contract, reference cache, unstable rows, bad input.
-#include <sys/wait.h>
 
 #include <catch2/catch.hpp>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,17 +13,11 @@ using Catch::Matchers::Contains;
 namespace {
 struct CliRun {
   int code;
-  std::string out;
+  std::string out;  // stdout and stderr
 };
 CliRun compare_cli(const std::string& args) {
-  const std::string cmd = std::string(RAILFLEX_CLI) + " compare " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const auto r = railflex::testing::run_cli("compare " + args);
+  return {r.code, r.out + r.err};
 }
 using railflex::testing::read_csv;
 const std::string kRigidCase =

@@ -10,30 +10,18 @@
 #include "dae_problems.hpp"
 #include "model/dae/benchmarks/wheel_on_wavy_rail.hpp"
 #include "solvers/integrator_factory.hpp"
+#include "support/sample_states.hpp"
 
 using railflex::model::benchmarks::WheelOnWavyRail;
 namespace solvers = railflex::solvers;
 
 namespace {
+using railflex::testing::sample_states;
 
 std::unique_ptr<solvers::SemiExplicitSystem> wrapped_wheel() {
   solvers::SemiExplicitSystem::Options o;
   o.num_positions = 2;  // y = [x, z, u, w, s]
   return std::make_unique<solvers::SemiExplicitSystem>(std::make_unique<WheelOnWavyRail>(), o);
-}
-
-std::vector<std::vector<double>> sample(solvers::Integrator& integrator,
-                                        railflex::model::DaeSystem& sys, double t_end, int n) {
-  std::vector<std::vector<double>> out;
-  solvers::SolveRequest req;
-  req.t_end = t_end;
-  for (int k = 1; k <= n; ++k) req.output_times.push_back(t_end * k / n);
-  req.observer = [&](double, std::span<const double> y, std::span<const double>) {
-    out.emplace_back(y.begin(), y.end());
-    return true;
-  };
-  integrator.solve(sys, req);
-  return out;
 }
 
 }  // namespace
@@ -73,8 +61,8 @@ TEST_CASE("CVODE on the wrapper agrees with IDA on the raw contact-point DAE") {
   auto ida = solvers::make_integrator("ida", o);
   auto a = wrapped_wheel();
   WheelOnWavyRail b;
-  const auto yc = sample(*cvode, *a, 0.05, 100);
-  const auto yi = sample(*ida, b, 0.05, 100);
+  const auto yc = sample_states(*cvode, *a, 0.05, 100);
+  const auto yi = sample_states(*ida, b, 0.05, 100);
   REQUIRE(yc.size() == 100);
   REQUIRE(yi.size() == 100);
   const double delta0 = b.static_penetration();
@@ -97,8 +85,8 @@ TEST_CASE("Zhai through the wrapper equals Zhai on the model's own nested form")
   auto z2 = solvers::make_integrator("zhai", o);
   auto a = wrapped_wheel();
   WheelOnWavyRail b;
-  const auto ya = sample(*z1, *a, 0.01, 20);
-  const auto yb = sample(*z2, b, 0.01, 20);
+  const auto ya = sample_states(*z1, *a, 0.01, 20);
+  const auto yb = sample_states(*z2, b, 0.01, 20);
   REQUIRE(ya.size() == 20);
   double dz = 0.0;
   for (std::size_t k = 0; k < ya.size(); ++k) dz = std::max(dz, std::abs(ya[k][1] - yb[k][1]));

@@ -11,6 +11,7 @@
 #include "solvers/generalized_alpha.hpp"
 #include "solvers/integrator_factory.hpp"
 #include "solvers/work_precision.hpp"
+#include "support/sample_states.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -19,6 +20,7 @@ using railflex::model::benchmarks::WheelOnWavyRail;
 namespace solvers = railflex::solvers;
 
 namespace {
+using railflex::testing::sample_states;
 
 solvers::CompareSpec wheel_spec(const std::string& channel = "N") {
   solvers::CompareSpec spec;
@@ -30,21 +32,6 @@ solvers::CompareSpec wheel_spec(const std::string& channel = "N") {
   spec.reference_solver = "ida";
   spec.reference_tol = 1e-12;
   return spec;
-}
-
-// Full-state sampling of one solver on a system at given times.
-std::vector<std::vector<double>> sample(solvers::Integrator& integrator,
-                                        railflex::model::DaeSystem& sys, double t_end, int n) {
-  std::vector<std::vector<double>> out;
-  solvers::SolveRequest req;
-  req.t_end = t_end;
-  for (int k = 1; k <= n; ++k) req.output_times.push_back(t_end * k / n);
-  req.observer = [&](double, std::span<const double> y, std::span<const double>) {
-    out.emplace_back(y.begin(), y.end());
-    return true;
-  };
-  integrator.solve(sys, req);
-  return out;
 }
 
 }  // namespace
@@ -76,8 +63,8 @@ TEST_CASE("nested CVODE and simultaneous IDA agree on the contact-point DAE") {
   auto cvode = solvers::make_integrator("cvode", o);
   auto ida = solvers::make_integrator("ida", o);
   WheelOnWavyRail a, b;
-  const auto yc = sample(*cvode, a, 0.05, 100);
-  const auto yi = sample(*ida, b, 0.05, 100);
+  const auto yc = sample_states(*cvode, a, 0.05, 100);
+  const auto yi = sample_states(*ida, b, 0.05, 100);
   REQUIRE(yc.size() == 100);
   REQUIRE(yi.size() == 100);
   const double delta0 = a.static_penetration();
@@ -107,8 +94,8 @@ TEST_CASE("Zhai within its stability limit agrees with the IDA reference") {
     auto zhai = solvers::make_integrator("zhai", o);
     o.rtol = o.atol = 1e-11;
     auto ida = solvers::make_integrator("ida", o);
-    const auto yz = sample(*zhai, sys_z, 3.0, 30);
-    const auto yi = sample(*ida, sys_i, 3.0, 30);
+    const auto yz = sample_states(*zhai, sys_z, 3.0, 30);
+    const auto yi = sample_states(*ida, sys_i, 3.0, 30);
     REQUIRE(yz.size() == 30);
     double err = 0.0, err_ida = 0.0;
     for (std::size_t k = 0; k < yz.size(); ++k) {

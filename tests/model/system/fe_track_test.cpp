@@ -33,7 +33,7 @@ TEST_CASE("FE track: static load, rest residual and Jacobian", "[system][fe]") {
       REQUIRE(sys.contact_state(0.0, y, c + 8 * k, st));
       load -= st.force_track[2];
     }
-    CHECK_THAT(load, WithinRel(share, 0.005));
+    CHECK_THAT(load, WithinRel(share, 0.005));  // issue 7: within 0.5 %
   }
   REQUIRE(sys.residual(0.0, y, yp, r));
   double rmax = 0;
@@ -41,11 +41,15 @@ TEST_CASE("FE track: static load, rest residual and Jacobian", "[system][fe]") {
   for (int i = 0; i < sys.num_q(); ++i)
     if (std::abs(r[sys.num_q() + i]) > rmax) rmax = std::abs(r[sys.num_q() + i]), imax = i;
   INFO("max residual " << rmax << " at " << sys.variable_name(imax));
+  // Round-off of the force rows (track stiffness ~1e8..1e10 N/m times displacements ~1e-3 m,
+  // summed over a few terms): 1e-9 of the car-body weight, as on the rigid track.
   CHECK(rmax < 1e-9 * p.carbody.mass * p.gravity);
   const auto chk = model::check_jacobian(sys, 0.0, y, yp, 1e3, 2e-3, 1e-6);
   INFO(chk.summary());
+  // As on the rigid track (rigid_track_test.cpp): the checker's central step meets the Hertz
+  // law delta^(3/2) and the gap's second-order dependence on s; 5e-3 bounds that truncation.
   CHECK(chk.max_rel_error < 5e-3);
-  CHECK(chk.outside_count == 0);
+  CHECK(chk.outside_count == 0);  // every coupling, rail windows included, is in the pattern
 }
 
 namespace {
