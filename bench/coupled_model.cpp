@@ -3,7 +3,8 @@
 // 320 sleepers (192.6 m, long enough for 1 s at 300 km/h), 300 km/h, IDA at the case's rtol 1e-5),
 // and on rigid rails for comparison, with the breakdown residual / Jacobian / factorisation /
 // linear solve / rest from SolverStatistics. The first 10 ms (start transient) are excluded from
-// the rate. Usage: railflex_bench_coupled_model [t_end=0.05]
+// the rate. Usage: railflex_bench_coupled_model [t_end=0.05] [--compare] (--compare adds
+// Model IV with the full, unreduced KLU solve).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -16,10 +17,14 @@
 using namespace railflex;
 
 static solvers::SolverStatistics solve(const io::RunCase& c, double t_end, std::size_t& n,
-                                       int& track_dofs, int& moves) {
+                                       int& track_dofs, int& moves, bool reduced) {
   auto sys = run::make_system(c);
   const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(sys.get());
-  solvers::IdaIntegrator ida(run::integrator_options(c.solver, *sys));
+  auto opts = run::integrator_options(c.solver, *sys);
+  // Phase timers on this thread's CPU clock: robust when other jobs share the machine.
+  opts.cpu_phase_timers = true;
+  opts.linear_solver = reduced ? solvers::LinearSolverKind::Auto : solvers::LinearSolverKind::Klu;
+  solvers::IdaIntegrator ida(opts);
   solvers::SolveRequest req;
   req.t_end = t_end;
   const auto res = ida.solve(*sys, req);
@@ -29,7 +34,7 @@ static solvers::SolverStatistics solve(const io::RunCase& c, double t_end, std::
   return res.stats;
 }
 
-static void bench_case(const char* label, const char* file, double t_end) {
+static void bench_case(const char* label, const char* file, double t_end, bool reduced) {
   const double t_skip = 0.01;
   // The benchmark track: long enough for 1 s at 300 km/h (83 m of travel + the vehicle's
   // 20 m + two 20 m end zones + margins): 320 sleepers, 192.6 m of rail.
@@ -40,31 +45,35 @@ static void bench_case(const char* label, const char* file, double t_end) {
   std::size_t n = 0;
   int nt = 0, moves = 0;
   // The rate over [t_skip, t_end]: a run to t_end minus a run to t_skip (same start).
-  const auto a = solve(c, t_skip, n, nt, moves);
-  const auto b = solve(c, t_end, n, nt, moves);
-  const double span = t_end - t_skip, wall = b.wall_s - a.wall_s;
+  const auto a = solve(c, t_skip, n, nt, moves, reduced);
+  const auto b = solve(c, t_end, n, nt, moves, reduced);
+  const double span = t_end - t_skip, wall = b.wall_s - a.wall_s, cpu = b.cpu_s - a.cpu_s;
   const long steps = b.steps - a.steps;
   const double res = b.residual_s - a.residual_s, jac = b.jacobian_s - a.jacobian_s,
                fac = b.setup_s - a.setup_s, sol = b.solve_s - a.solve_s;
   std::printf(
-      "%s: n = %zu (track DOFs %d), simulated %.3f..%.3f s: wall %.2f s -> %.0f wall s "
-      "per simulated s (%.2f ms per step, mean step %.2f us)\n",
-      label, n, nt, t_skip, t_end, wall, wall / span, 1e3 * wall / static_cast<double>(steps),
-      1e6 * span / static_cast<double>(steps));
+      "%s, %s linear solver: n = %zu (track DOFs %d), simulated %.3f..%.3f s: CPU %.2f s -> "
+      "%.0f CPU s per simulated s (wall %.0f; %.2f ms CPU per step, mean step %.2f us)\n",
+      label, reduced ? "reduced" : "full", n, nt, t_skip, t_end, cpu, cpu / span, wall / span,
+      1e3 * cpu / static_cast<double>(steps), 1e6 * span / static_cast<double>(steps));
+  std::printf("  factorised matrix: order %ld, LU factors %ld non-zeros\n", b.linear_system_size,
+              b.factor_nnz);
   std::printf("  steps %ld, residuals %ld, Jacobians %ld, factorisations %ld, window moves %d\n",
               steps, b.residual_evals - a.residual_evals, b.jacobian_evals - a.jacobian_evals,
               b.linear_setups - a.linear_setups, moves);
   std::printf(
-      "  breakdown [s]: residual %.2f, Jacobian %.2f, factorisation %.2f, linear solve "
+      "  breakdown [CPU s]: residual %.2f, Jacobian %.2f, factorisation %.2f, linear solve "
       "%.2f, IDA vector work + roots %.2f\n",
-      res, jac, fac, sol, wall - res - jac - fac - sol);
+      res, jac, fac, sol, cpu - res - jac - fac - sol);
 }
 
 int main(int argc, char** argv) {
   const double t_end = argc > 1 ? std::atof(argv[1]) : 0.05;
   std::printf("coupled model benchmark: paper sleeper case, 300 km/h, IDA rtol 1e-5\n");
-  bench_case("FE track, Model I", "paper/sleeper-300-model1.toml", t_end);
-  bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end);
-  bench_case("rigid rails, Model IV, IRR-I", "examples/rigid-irr1-300-model4.toml", t_end);
+  const bool compare = argc > 2 && std::string(argv[2]) == "--compare";
+  bench_case("FE track, Model I", "paper/sleeper-300-model1.toml", t_end, true);
+  bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end, true);
+  if (compare) bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end, false);
+  bench_case("rigid rails, Model IV, IRR-I", "examples/rigid-irr1-300-model4.toml", t_end, true);
   return 0;
 }

@@ -350,9 +350,10 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     c.solver.max_order = static_cast<int>(order);
     c.solver.linear_solver = s->string_or("linear_solver", "auto");
     if (c.solver.linear_solver != "auto" && c.solver.linear_solver != "dense" &&
-        c.solver.linear_solver != "klu")
-      throw InputError(fmt::format("{}: solver.linear_solver = \"{}\": expected auto, dense or klu",
-                                   s->where("linear_solver"), c.solver.linear_solver));
+        c.solver.linear_solver != "klu" && c.solver.linear_solver != "klu-reduced")
+      throw InputError(
+          fmt::format("{}: solver.linear_solver = \"{}\": expected auto, dense, klu or klu-reduced",
+                      s->where("linear_solver"), c.solver.linear_solver));
     c.solver.error_test = s->string_or("error_test", c.solver.error_test);
     if (c.solver.error_test != "differential" && c.solver.error_test != "all")
       throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",

@@ -72,7 +72,7 @@ struct SolverSettings {
   double atol_velocity = 0.0;
   double max_step = 0.0;  // s, 0 = unlimited
   int max_order = 5;
-  std::string linear_solver = "auto";  // auto | dense | klu
+  std::string linear_solver = "auto";  // auto | dense | klu | klu-reduced
   double step = 0.0;                   // s, fixed-step integrators (rk4, zhai, genalpha, newmark)
   double rho_inf = 0.9;                // generalized-alpha spectral radius at infinity, [0, 1]
   // Unknowns in the local error test: "differential" (q, v; the contact parameters s follow

@@ -135,6 +135,9 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s,
     o.atol_vector.assign(system.size(), s.atol);
     for (int i = vts->num_q(); i < 2 * vts->num_q(); ++i)
       o.atol_vector[static_cast<std::size_t>(i)] = atol_v;
+    // The model's layout y = [q, v, s] with F_q = q' - v, for IDA's reduced linear solver
+    // (not declared as num_positions(): generalized-alpha and Zhai take the nested form).
+    if (inner == &system) o.second_order_positions = static_cast<std::size_t>(vts->num_q());
   }
 #endif
   return o;
@@ -150,9 +153,10 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s) {
   o.rho_inf = s.rho_inf;
   o.error_control = s.error_test == "all" ? solvers::ErrorControl::ExcludeIndex2
                                           : solvers::ErrorControl::ExcludeAlgebraic;
-  o.linear_solver = s.linear_solver == "dense" ? solvers::LinearSolverKind::Dense
-                    : s.linear_solver == "klu" ? solvers::LinearSolverKind::Klu
-                                               : solvers::LinearSolverKind::Auto;
+  o.linear_solver = s.linear_solver == "dense"         ? solvers::LinearSolverKind::Dense
+                    : s.linear_solver == "klu"         ? solvers::LinearSolverKind::Klu
+                    : s.linear_solver == "klu-reduced" ? solvers::LinearSolverKind::KluReduced
+                                                       : solvers::LinearSolverKind::Auto;
   return o;
 }
 

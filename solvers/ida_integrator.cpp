@@ -16,6 +16,7 @@
 
 #include "model/common/errors.hpp"
 #include "model/dae/fd_jacobian.hpp"
+#include "solvers/reduced_klu.hpp"
 #include "solvers/sundials_handles.hpp"
 
 namespace railflex::solvers {
@@ -58,7 +59,9 @@ struct CallbackData {
   std::vector<double> root_dir_scratch;
   std::uint64_t revision = 0;
   SUNLinearSolver inner_ls = nullptr;  // the KLU/dense solver inside the timing wrapper
-  double (*now)() = wall_now;          // phase clock
+  ReducedKlu* reduced = nullptr;       // set when the inner solver is the reduced KLU
+  bool first_pattern = true;
+  double (*now)() = wall_now;  // phase clock
   long fd_residuals = 0;
   long symbolic = 0;
   double residual_s = 0, jacobian_s = 0, setup_s = 0, solve_s = 0;
@@ -94,7 +97,13 @@ void install_pattern(CallbackData& d, SUNMatrix J) {
   if (!d.analytic) d.fd.rebuild(p);
   d.values.assign(static_cast<std::size_t>(p.nnz()), 0.0);
   if (!d.dense) {
-    if (d.inner_ls) {
+    if (d.reduced) {
+      // J itself is not factorised: resize it here, KLU works on the reduced matrix.
+      if (SM_NNZ_S(J) != std::max<model::Index>(p.nnz(), 1) &&
+          SUNSparseMatrix_Reallocate(J, std::max<model::Index>(p.nnz(), 1)) != 0)
+        throw std::runtime_error("SUNSparseMatrix_Reallocate failed");
+      d.reduced->set_pattern(p);
+    } else if (!d.first_pattern) {
       if (SUNLinSol_KLUReInit(d.inner_ls, J, p.nnz(), SUNKLU_REINIT_FULL) != SUNLS_SUCCESS)
         throw std::runtime_error("SUNLinSol_KLUReInit failed");
     }
@@ -103,6 +112,7 @@ void install_pattern(CallbackData& d, SUNMatrix J) {
     std::fill_n(SM_DATA_S(J), p.nnz(), 0.0);
     ++d.symbolic;
   }
+  d.first_pattern = false;
   d.revision = d.system->pattern_revision();
 }
 
@@ -353,11 +363,30 @@ SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& r
   if (o.initial_step > 0) check(IDASetInitStep(mem, o.initial_step), "IDASetInitStep");
   check(IDASetStopTime(mem, request.t_end), "IDASetStopTime");
 
-  // Linear solver: dense or KLU on the model's pattern, inside the timing wrapper.
+  // Linear solver: dense, KLU on the model's pattern, or KLU on the reduced matrix of the
+  // second-order layout (reduced_klu.hpp), inside the timing wrapper.
   const auto& pattern = system.jacobian_pattern();
+  const std::size_t m2 =
+      o.second_order_positions > 0 ? o.second_order_positions : system.num_positions();
+  // Needs the exact values cj and -1 of the F_q rows: the model's analytic Jacobian.
+  const bool reducible = !d.dense && d.analytic && m2 > 0 && ReducedKlu::has_layout(pattern, m2);
+  if (o.linear_solver == LinearSolverKind::KluReduced && !reducible)
+    throw std::invalid_argument(fmt::format(
+        "IdaIntegrator: linear solver klu-reduced needs the layout y = [q, v, s] with rows "
+        "F_q = q' - v (num_positions() = {}) and the model's analytic Jacobian; use klu",
+        m2));
+  const bool use_reduced = reducible && (o.linear_solver == LinearSolverKind::KluReduced ||
+                                         o.linear_solver == LinearSolverKind::Auto);
   sun::Matrix A;
   sun::LinearSolver inner;
-  if (d.dense) {
+  std::unique_ptr<ReducedKlu> reduced;
+  if (use_reduced) {
+    A = sun::Matrix(
+        SUNSparseMatrix(sn, sn, std::max<sunindextype>(pattern.nnz(), 1), CSC_MAT, ctx));
+    if (!A) throw std::runtime_error("SUNSparseMatrix failed");
+    reduced = std::make_unique<ReducedKlu>(ctx, n, m2);
+    d.reduced = reduced.get();
+  } else if (d.dense) {
     A = sun::Matrix(SUNDenseMatrix(sn, sn, ctx));
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
     inner = sun::LinearSolver(SUNLinSol_Dense(y, A, ctx));
@@ -371,10 +400,9 @@ SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& r
     if (inner && SUNLinSol_KLUSetOrdering(inner, 0) != SUNLS_SUCCESS)
       throw std::runtime_error("SUNLinSol_KLUSetOrdering failed");
   }
-  if (!inner) throw std::runtime_error("creating the linear solver failed");
-  d.inner_ls = nullptr;  // no KLU re-init for the first pattern
+  if (!inner && !reduced) throw std::runtime_error("creating the linear solver failed");
   install_pattern(d, A);
-  d.inner_ls = inner;
+  d.inner_ls = reduced ? reduced->get() : inner.get();
   TimedSolver ls(ctx, &d);
   check(IDASetLinearSolver(mem, ls.get(), A), "IDASetLinearSolver");
   check(IDASetJacFn(mem, jacobian_cb), "IDASetJacFn");
@@ -403,6 +431,13 @@ SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& r
     s.root_evals = base.gev + c.gev;
     s.events = static_cast<long>(result.events.size());
     s.symbolic_factorisations = d.symbolic;
+    s.linear_system_size = static_cast<long>(reduced ? reduced->reduced_size() : n);
+    if (reduced) {
+      s.factor_nnz = reduced->factor_nnz();
+    } else if (!d.dense) {
+      const auto* num = static_cast<const sun_klu_numeric*>(SUNLinSol_KLUGetNumeric(inner));
+      if (num) s.factor_nnz = static_cast<long>(num->lnz + num->unz + num->nzoff);
+    }
     IDAGetLastStep(mem, &s.last_step);
     IDAGetLastOrder(mem, &s.last_order);
     s.t = t;

@@ -29,7 +29,11 @@ enum class InitialCondition : std::uint8_t {
   StatesFromDerivatives,    // solve for y given y' (IDA_Y_INIT)
 };
 
-enum class LinearSolverKind : std::uint8_t { Auto, Dense, Klu };
+// Auto: dense up to dense_limit unknowns; above it KluReduced when the system declares the
+// second-order layout (num_positions() > 0, or second_order_positions), else Klu.
+// KluReduced: KLU on IDA's iteration matrix with the rows F_q = q' - v eliminated
+// (solvers/reduced_klu.hpp; IDA only, the other integrators treat it as Klu).
+enum class LinearSolverKind : std::uint8_t { Auto, Dense, Klu, KluReduced };
 
 struct IntegratorOptions {
   double rtol = 1e-6;
@@ -44,6 +48,9 @@ struct IntegratorOptions {
   long max_steps = 10'000'000;  // over the whole solve
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
   std::size_t dense_limit = 64;    // Auto picks dense up to this size, KLU above
+  // m of the layout y = [q, v, s] for KluReduced when the system does not declare it
+  // (0: DaeSystem::num_positions()).
+  std::size_t second_order_positions = 0;
   bool use_model_jacobian = true;  // false: coloured FD even if the model has one
   // Clock of the per-phase timers in SolverStatistics: wall (steady_clock, cheap) or
   // this thread's CPU time (robust on a loaded machine, ~0.1-0.5 us per reading).
@@ -70,6 +77,8 @@ struct SolverStatistics {
   long root_evals = 0;
   long events = 0;
   long symbolic_factorisations = 0;  // KLU symbolic analyses (1 + pattern changes)
+  long linear_system_size = 0;       // order of the factorised matrix (n, or n - m reduced)
+  long factor_nnz = 0;               // non-zeros of the last sparse LU factors (KLU)
   double last_step = 0.0;
   int last_order = 0;
   double t = 0.0;  // time reached

@@ -1,5 +1,6 @@
 // The integrator conformance suite (tests/problems/conformance.hpp) run with IDA,
-// once with the dense and once with the KLU linear solver.
+// with the dense, the KLU and the reduced KLU linear solver (Auto with no dense range picks
+// the reduced one for the problems with the second-order layout).
 #include <catch2/catch.hpp>
 
 #include "conformance.hpp"
@@ -14,6 +15,7 @@ namespace {
 void run_suite(LinearSolverKind kind) {
   IdaIntegrator ida;
   ida.options().linear_solver = kind;
+  ida.options().dense_limit = 0;
   for (const auto& problem : conformance_problems()) {
     if (problem.slow || !applies(problem, ida.traits())) continue;
     SECTION(problem.name) {
@@ -34,4 +36,8 @@ TEST_CASE("IDA passes the conformance suite with the dense solver") {
 
 TEST_CASE("IDA passes the conformance suite with the KLU solver") {
   run_suite(LinearSolverKind::Klu);
+}
+
+TEST_CASE("IDA passes the conformance suite with the reduced KLU solver where it applies") {
+  run_suite(LinearSolverKind::Auto);
 }
