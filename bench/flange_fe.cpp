@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
     for (int i = sys.num_q(); i < 2 * sys.num_q(); ++i)
       opt.atol_vector[static_cast<std::size_t>(i)] = opt.atol * 2 * M_PI * 1000;
   }
+  // FF_REDUCED=1: the reduced KLU solver (rows q' - v eliminated), as `railflex run`.
+  if (const char* e = std::getenv("FF_REDUCED"); e && std::string(e) == "1")
+    opt.second_order_positions = static_cast<std::size_t>(sys.num_q());
+  else
+    opt.linear_solver = solvers::LinearSolverKind::Klu;
   if (const char* e = std::getenv("FF_MAX_STEPS")) opt.max_steps = std::atol(e);
   solvers::IdaIntegrator ida(opt);
   solvers::SolveRequest req;
@@ -92,8 +97,9 @@ int main(int argc, char** argv) {
     }
     if (t >= 0.01 * next_report - 1e-12) {
       ++next_report;
-      std::fprintf(stderr, "t = %.3f, window moves %d, revision %lu\n", t, sys.window_moves(),
-                   static_cast<unsigned long>(sys.pattern_revision()));
+      std::fprintf(stderr, "t = %.3f, window moves %d, revision %lu, searches %ld\n", t,
+                   sys.window_moves(), static_cast<unsigned long>(sys.pattern_revision()),
+                   sys.candidate_searches());
     }
     return true;
   };
@@ -116,10 +122,13 @@ int main(int argc, char** argv) {
               res.stats.wall_s / res.t);
   std::printf(
       "  events %zu, switches %d, activations %d, fold jumps %ld, candidate searches %ld, "
-      "dropped loaded %ld, window moves %d, pattern revisions %lu\n",
+      "dropped loaded %ld, window moves %d, pattern revisions %lu (%ld for switches)\n",
       res.events.size(), switches, activations, sys.fold_jumps(), sys.candidate_searches(),
       sys.dropped_loaded_contacts(), sys.window_moves(),
-      static_cast<unsigned long>(sys.pattern_revision()));
+      static_cast<unsigned long>(sys.pattern_revision()), sys.pattern_switches());
+  std::printf("  linear system order %ld, LU factor nnz %ld (last), pattern nnz %ld (end)\n",
+              res.stats.linear_system_size, res.stats.factor_nnz,
+              static_cast<long>(sys.jacobian_pattern().nnz()));
   std::printf("  first flange load at t = %.4f s; max flange force %.1f N at %.2f deg\n", t_flange,
               n_flange, angle * 180 / M_PI);
   return 0;

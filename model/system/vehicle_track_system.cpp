@@ -120,6 +120,10 @@ struct VehicleTrackSystem::Impl {
   std::array<NodeWindow, kContacts> window{};
   std::uint64_t revision = 0;
   int window_moves = 0;
+  // Active set the pattern was built for (build_pattern) and the number of rebuilds for a
+  // changed active set (statistics).
+  std::array<bool, kSlots> pattern_active{};
+  long pattern_switches = 0;
   // Linear part of the Jacobian (row, col, dF/dy, dF/dy'), the pattern's base entries.
   struct LinearEntry {
     Index row, col;
@@ -213,6 +217,9 @@ struct VehicleTrackSystem::Impl {
   void build();
   void build_pattern();
   bool move_windows(double t, bool force);
+  // Rebuilds the pattern (revision + 1) if the active set of the slots differs from the one
+  // it was built for; true if it did.
+  bool sync_pattern();
   void solve_static();
 };
 
@@ -547,17 +554,25 @@ void VehicleTrackSystem::Impl::build() {
   move_windows(0.0, true);
 }
 
-// Pattern: the linear part plus, per contact slot (all 3 points of every wheel, active or
-// frozen, so that a switch never changes the pattern), the block of its wheelset rows and g rows
-// against its wheelset DOFs and contact parameters, and on the FE track the coupling of that
-// block to every rail DOF of the contact's window and the rail-rail blocks of the window's
-// elements (the contact couples v, w and roll of the two nodes of the element under it).
+// Pattern: the linear part plus, per ACTIVE contact slot, the block of its wheelset rows and g
+// rows against its wheelset DOFs and contact parameters, and on the FE track the coupling of
+// that block to every rail DOF of the contact's window and the rail-rail blocks of the window's
+// elements (the contact couples v, w and roll of the two nodes of the element under it). A
+// frozen slot has only its diagonal (rows s - s_frozen = 0). So a switch changes the pattern:
+// sync_pattern() rebuilds it and bumps the revision (one symbolic analysis per switch, cheap
+// next to the fill the 16 reserved frozen blocks cost at every factorisation and solve).
 void VehicleTrackSystem::Impl::build_pattern() {
   std::vector<std::pair<Index, Index>> e;
   e.reserve(linear.size() + 4096);
   for (const auto& l : linear) e.emplace_back(l.row, l.col);
   std::vector<int> wcols, wrows, wdofs;
   for (int c = 0; c < kSlots; ++c) {
+    pattern_active[static_cast<std::size_t>(c)] = slot_active(c);
+    static const bool reserve_all_tmp = std::getenv("RAILFLEX_TMP_RESERVE_ALL") != nullptr;
+    if (!slot_active(c) && !reserve_all_tmp) {
+      for (int i = 0; i < 4; ++i) e.emplace_back(s0 + 4 * c + i, s0 + 4 * c + i);
+      continue;
+    }
     const auto& vr = vrows[static_cast<std::size_t>((c % kContacts) / 2)];
     wcols.clear(), wrows.clear();
     for (int i : vr) wcols.push_back(i), wcols.push_back(nq + i), wrows.push_back(nq + i);
@@ -616,6 +631,17 @@ bool VehicleTrackSystem::Impl::move_windows(double t, bool force) {
   build_pattern();
   ++revision;
   ++window_moves;
+  return true;
+}
+
+bool VehicleTrackSystem::Impl::sync_pattern() {
+  bool same = true;
+  for (int c = kContacts; c < kSlots && same; ++c)
+    same = pattern_active[static_cast<std::size_t>(c)] == slot_active(c);
+  if (same) return false;
+  build_pattern();
+  ++revision;
+  ++pattern_switches;
   return true;
 }
 
@@ -750,6 +776,7 @@ void VehicleTrackSystem::Impl::solve_static() {
     throw ModelError("static equilibrium: contact evaluation failed at the start");
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   bool analysed = false;
+  std::uint64_t analysed_revision = revision;  // a contact switch changes the pattern
   Triplets jt;
   int it = 0;
   // Newton with an active-set update of the extra contact points after every step: a
@@ -761,6 +788,7 @@ void VehicleTrackSystem::Impl::solve_static() {
         throw ModelError("static equilibrium: contact evaluation failed after a contact switch");
     }
     const double r0n = norm(r);
+    values.resize(static_cast<std::size_t>(pattern.nnz()));  // a switch changes the pattern
     if (!jacobian(0.0, y_static, 0.0, values))
       throw ModelError("static equilibrium: contact evaluation failed (Jacobian)");
     // Reduced matrix: rows = equations of the unknowns (v-row of q_i, g rows), cols = unknowns.
@@ -781,7 +809,8 @@ void VehicleTrackSystem::Impl::solve_static() {
     SpMat jac(nu, nu);
     jac.setFromTriplets(jt.begin(), jt.end());
     jac.makeCompressed();
-    if (!analysed) lu.analyzePattern(jac), analysed = true;
+    if (!analysed || analysed_revision != revision)
+      lu.analyzePattern(jac), analysed = true, analysed_revision = revision;
     lu.factorize(jac);
     if (lu.info() != Eigen::Success)
       throw ModelError("static equilibrium: singular Newton matrix (" + lu.lastErrorMessage() +
@@ -983,6 +1012,7 @@ bool VehicleTrackSystem::Impl::classify_points(double t, std::span<double> y, co
       any = true;
     }
   }
+  if (any) sync_pattern();
   return any;
 }
 
@@ -1016,6 +1046,7 @@ void VehicleTrackSystem::Impl::classify_initial(std::span<double> y) {
     trackers[static_cast<std::size_t>(w)].reset();
   }
   classify_points(0.0, y, nullptr);
+  sync_pattern();
 }
 
 VehicleTrackSystem::VehicleTrackSystem(const SystemConfig& config) {
@@ -1102,10 +1133,11 @@ bool VehicleTrackSystem::jacobian(double t, std::span<const double> y, std::span
 }
 
 void VehicleTrackSystem::prepare_jacobian(double t, std::span<const double>) {
-  impl_->move_windows(t, false);
+  if (!impl_->move_windows(t, false)) impl_->sync_pattern();
 }
 std::uint64_t VehicleTrackSystem::pattern_revision() const { return impl_->revision; }
 int VehicleTrackSystem::window_moves() const { return impl_->window_moves; }
+long VehicleTrackSystem::pattern_switches() const { return impl_->pattern_switches; }
 
 bool VehicleTrackSystem::Impl::jacobian(double t, std::span<const double> y, double cj,
                                         std::span<double> values) const {
@@ -1171,6 +1203,7 @@ void VehicleTrackSystem::variable_kinds(std::span<VariableKind> kinds) const {
 void VehicleTrackSystem::initial_guess(std::span<double> y0, std::span<double> yp0) const {
   // A solve starts from the initial state's active set of contact points.
   impl_->slots = impl_->slots_init;
+  impl_->sync_pattern();
   for (auto& tr : impl_->trackers) tr.reset();
   std::copy(impl_->y_init.begin(), impl_->y_init.end(), y0.begin());
   std::fill(yp0.begin(), yp0.end(), 0.0);

@@ -11,6 +11,8 @@
 #include "model/dae/dae_system.hpp"
 #include "model/profiles/standard_profiles.hpp"
 #include "model/system/system_config.hpp"
+#include "model/system/vehicle_track_system.hpp"
+#include "solvers/integrator.hpp"
 
 namespace railflex::test {
 
@@ -71,6 +73,23 @@ inline model::SystemConfig fe_track_config(int sleepers = 110, double speed = 83
   c.track.params.ends.length = end_zone;
   c.start_position = 0.5 * (sleepers + 1) * c.track.params.sleeper_spacing;
   return c;
+}
+
+// IDA options with the tolerance rule of `railflex run` (run/system_factory.cpp): atol on
+// the positions q and s, atol * 2 pi * 1 kHz on the velocities v (the velocity of a
+// displacement atol at 1 kHz), algebraic unknowns out of the error test. A uniform atol
+// on v (e.g. 1e-10 m/s, rad/s) makes IDA resolve nm/s vibrations of the FE rail's
+// highest mesh modes (rotational rail DOFs dominate the error): 10x the steps
+// (docs/coupled-model.md, "Contact events").
+inline solvers::IntegratorOptions coupled_ida_options(const model::VehicleTrackSystem& sys,
+                                                      double rtol, double atol) {
+  solvers::IntegratorOptions o;
+  o.rtol = rtol, o.atol = atol;
+  o.error_control = solvers::ErrorControl::ExcludeAlgebraic;
+  o.atol_vector.assign(sys.size(), atol);
+  for (int i = sys.num_q(); i < 2 * sys.num_q(); ++i)
+    o.atol_vector[static_cast<std::size_t>(i)] = atol * 2 * M_PI * 1000;
+  return o;
 }
 
 }  // namespace railflex::test
