@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
     if (const char* e = std::getenv("FF_BEAM"); e && std::string(e) == "timoshenko")
       c.track.params.rail_beam = model::TrackParams::Beam::kTimoshenko;
     // The vehicle (ws1 to ws4: 19 m) ends up centred over the run's travel.
-    c.start_position = 0.5 * (sleepers + 1) * c.track.params.sleeper_spacing - 0.5 * c.speed * t_end;
+    c.start_position =
+        0.5 * (sleepers + 1) * c.track.params.sleeper_spacing - 0.5 * c.speed * t_end;
   }
   model::VehicleTrackSystem sys(c);
   std::printf("flange on %s: n = %zu, pattern nnz = %ld, a_y = %.2f m/s^2, t_end = %.3f s\n",
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
   int next_report = 1;
   // FF_STEPS=file: every step's t (step-size studies).
   std::FILE* steps_file = nullptr;
-  if (const char* e = std::getenv("FF_STEPS")) steps_file = std::fopen(e, "w"), req.observe_steps = true;
+  if (const char* e = std::getenv("FF_STEPS"))
+    steps_file = std::fopen(e, "w"), req.observe_steps = true;
   req.observer = [&](double t, std::span<const double> y, std::span<const double>) {
     if (steps_file) std::fprintf(steps_file, "%.12e\n", t);
     for (int k = 0; k < 8 * sys.points_per_wheel(); ++k) {

@@ -568,8 +568,7 @@ void VehicleTrackSystem::Impl::build_pattern() {
   std::vector<int> wcols, wrows, wdofs;
   for (int c = 0; c < kSlots; ++c) {
     pattern_active[static_cast<std::size_t>(c)] = slot_active(c);
-    static const bool reserve_all_tmp = std::getenv("RAILFLEX_TMP_RESERVE_ALL") != nullptr;
-    if (!slot_active(c) && !reserve_all_tmp) {
+    if (!slot_active(c)) {
       for (int i = 0; i < 4; ++i) e.emplace_back(s0 + 4 * c + i, s0 + 4 * c + i);
       continue;
     }

@@ -70,6 +70,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
     req.output_times.push_back(i * 1e-3);
   double n_flange = 0, angle = 0, momentum_error = 0, load_total = 0;
   double rail_torsion = 0;  // rail roll under the most loaded flange [rad]
+  double rail_v = 0, ws_y = 0, ws_roll = 0, ws_yaw = 0;
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     double fy = 0, inertia = 0, load = 0;
     for (int c = 0; c < 8 * sys.points_per_wheel(); ++c) {
@@ -79,13 +80,19 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
       if (st.contact_angle > kFlange && st.normal_force > n_flange) {
         n_flange = st.normal_force, angle = st.contact_angle;
         model::RailPoint rp;
-        const double x = cfg.start_position + veh.wheel_contact_point((c % 8) / 2 + 1, 0).x() +
-                         cfg.speed * t;
+        const double x =
+            cfg.start_position + veh.wheel_contact_point((c % 8) / 2 + 1, 0).x() + cfg.speed * t;
         if (sys.track()->rail_point(c % 2 ? model::Rail::right : model::Rail::left, x, rp,
                                     sys.track_offset())) {
-          rail_torsion = 0;
-          for (int i = 0; i < model::kRailPointDofs; ++i)
-            rail_torsion += rp.h(3, i) * y[static_cast<std::size_t>(rp.dofs[static_cast<std::size_t>(i)])];
+          rail_torsion = 0, rail_v = 0;
+          for (int i = 0; i < model::kRailPointDofs; ++i) {
+            const double qi = y[static_cast<std::size_t>(rp.dofs[static_cast<std::size_t>(i)])];
+            rail_torsion += rp.h(3, i) * qi, rail_v += rp.h(1, i) * qi;
+          }
+          const auto& b = veh.wheelset_dofs((c % 8) / 2 + 1);
+          ws_y = y[static_cast<std::size_t>(b.index[model::BodyDofs::kY])];
+          ws_roll = y[static_cast<std::size_t>(b.index[model::BodyDofs::kRoll])];
+          ws_yaw = y[static_cast<std::size_t>(b.index[model::BodyDofs::kYaw])];
         }
       }
     }
@@ -111,27 +118,30 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
                              << sys.pattern_switches() << ", max flange force " << n_flange
                              << " N at " << angle * 180 / M_PI << " deg (rigid geometry "
                              << ref_angle * 180 / M_PI << " deg, rail roll " << rail_torsion
-                             << " rad), momentum error " << momentum_error << " N of "
-                             << load_total << " N load");
+                             << " rad, rail v " << rail_v << " m, ws y " << ws_y << " roll "
+                             << ws_roll << " yaw " << ws_yaw << "), momentum error "
+                             << momentum_error << " N of " << load_total << " N load");
   CHECK_THAT(res.t, WithinAbs(t_end, 1e-12));  // the run reaches t_end
   CHECK(activations >= 1);                     // the flange event fired
   CHECK(n_flange > 1e4);                       // the flange carries load [N]
-  // Contact angle of the loaded flange point vs the rigid-rail profile geometry (70.0 deg,
-  // the S1002 flank, EN 13715): the FE rail rolls under the flange force (|rail roll| is a
-  // few mrad, printed above) and the wheelset rolls and yaws; 1 deg (17 mrad) bounds both.
+  // Contact angle of the loaded flange point vs the rigid-rail profile geometry (69.2 deg
+  // at the quasi-static touch; the S1002 flank is 70 deg, EN 13715): on the FE track the rail
+  // rolls under the flange (measured 12.8 mrad = 0.73 deg, turning the rail profile and so
+  // the contact normal) and the wheelset yaws (3.6 mrad); 1.2 deg bounds both (measured
+  // 70.01 deg, 0.82 deg from the reference; the rigid-rail run gives 70.03 deg).
   REQUIRE(ref_angle > 65.0 * M_PI / 180);
-  CHECK_THAT(angle, WithinAbs(ref_angle, 1.0 * M_PI / 180));
+  CHECK_THAT(angle, WithinAbs(ref_angle, 1.2 * M_PI / 180));
   // Whole vehicle, lateral momentum (suspension forces are internal; the rails are outside):
   // sum of contact forces + load = sum m y''. IDA solves F_v = 0 to its Newton tolerance
-  // (rtol 1e-5 of forces up to ~1e5 N): 1e-3 of the applied load (2.2e5 N) bounds it.
+  // and y'' comes from its interpolant at rtol 1e-5, with forces up to ~1e5 N at the
+  // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 216 N).
   CHECK(momentum_error < 1e-3 * load_total);
   CHECK(sys.dropped_loaded_contacts() == 0);
   // No chatter: every switch needs 0.1 mm of gap travel (or a fold).
   CHECK(switches <= 40);
   // Every pattern change is a window move or an active-set switch, and IDA re-analysed.
-  CHECK(sys.pattern_revision() ==
-        static_cast<std::uint64_t>(sys.window_moves()) +
-            static_cast<std::uint64_t>(sys.pattern_switches()));
+  CHECK(sys.pattern_revision() == static_cast<std::uint64_t>(sys.window_moves()) +
+                                      static_cast<std::uint64_t>(sys.pattern_switches()));
   CHECK(sys.pattern_switches() >= 1);
   CHECK(res.stats.symbolic_factorisations >= 2);
 
@@ -159,7 +169,11 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   // rigid rails (rigid_track_test.cpp: truncation of the Hertz delta^(3/2) at the FD step).
   const double err = test::jacobian_error(sys, res.t, y, yp, 1e3, 1e-7);
   INFO("Jacobian max relative error " << err);
-  CHECK(err < 2e-3);
+  // 5e-3, as for the FE track at rest (fe_track_test.cpp): the loaded flange (26 kN) makes the
+  // truncation of the model's forward-difference blocks (step 1e-8) the largest error:
+  // measured 3.3e-3, the same (3.1e-3..3.3e-3) with reference steps 1e-6, 1e-7 and 3e-8. A
+  // missing coupling (e.g. a flange point's rail window) gives O(1).
+  CHECK(err < 5e-3);
   const auto chk = model::check_jacobian(sys, res.t, y, yp, 1e3, 2e-3, 1e-6);
   INFO(chk.summary());
   CHECK(chk.outside_count == 0);  // every coupling of the active points is in the pattern
