@@ -71,6 +71,17 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   double n_flange = 0, angle = 0, momentum_error = 0, load_total = 0;
   double rail_torsion = 0;  // rail roll under the most loaded flange [rad]
   double rail_v = 0, ws_y = 0, ws_roll = 0, ws_yaw = 0;
+  // Track, lateral: the rows of the lateral translations (rails, sleepers) of M v' + C v + K q
+  // sum to the lateral load the track receives (internal springs cancel; the Hermite
+  // translation shape functions of a rail element sum to 1, so the consistent nodal loads
+  // of a point force sum to the force).
+  const model::TrackModel& track = *sys.track();
+  const int t0 = sys.track_offset(), nt = track.size();
+  std::vector<int> lateral;
+  for (const char* sl : {"rail.l.y", "rail.r.y", "sleeper.y"})
+    for (int d : track.layout().slice(sl)) lateral.push_back(d);
+  double track_error = 0;
+  Eigen::VectorXd lin(nt);
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     double fy = 0, inertia = 0, load = 0;
     for (int c = 0; c < 8 * sys.points_per_wheel(); ++c) {
@@ -103,6 +114,14 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
     }
     load_total = load;
     momentum_error = std::max(momentum_error, std::abs(fy + load - inertia));
+    Eigen::Map<const Eigen::VectorXd> qt(y.data() + t0, nt), vt(y.data() + nq + t0, nt),
+        at(yp.data() + nq + t0, nt);
+    lin = track.mass() * at;
+    lin += track.damping() * vt;
+    lin += track.stiffness() * qt;
+    double track_lateral = 0;
+    for (int d : lateral) track_lateral += lin(d);
+    track_error = std::max(track_error, std::abs(track_lateral + fy));  // rails get -F_y
     return true;
   };
   const auto res = ida.solve(sys, req);
@@ -120,7 +139,8 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
                              << ref_angle * 180 / M_PI << " deg, rail roll " << rail_torsion
                              << " rad, rail v " << rail_v << " m, ws y " << ws_y << " roll "
                              << ws_roll << " yaw " << ws_yaw << "), momentum error "
-                             << momentum_error << " N of " << load_total << " N load");
+                             << momentum_error << " N of " << load_total
+                             << " N load, track lateral balance error " << track_error << " N");
   CHECK_THAT(res.t, WithinAbs(t_end, 1e-12));  // the run reaches t_end
   CHECK(activations >= 1);                     // the flange event fired
   CHECK(n_flange > 1e4);                       // the flange carries load [N]
@@ -136,6 +156,9 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   // and y'' comes from its interpolant at rtol 1e-5, with forces up to ~1e5 N at the
   // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 216 N).
   CHECK(momentum_error < 1e-3 * load_total);
+  // Track, lateral (actio = reactio at every contact point: the rails receive exactly minus
+  // the forces on the wheels): the same Newton and interpolation tolerance, 1e-3 of the load.
+  CHECK(track_error < 1e-3 * load_total);
   CHECK(sys.dropped_loaded_contacts() == 0);
   // No chatter: every switch needs 0.1 mm of gap travel (or a fold).
   CHECK(switches <= 40);
