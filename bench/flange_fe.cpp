@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
     const auto& w = e.worst_component();
     std::printf("  stopped at t = %.6f: worst component %s (%s, weight %.3g, local error %.3g)\n",
                 e.t(), w.name.c_str(), w.basis.c_str(), w.weight, w.local_error);
+    std::printf("  %s\n", e.what());
     return 1;
   }
   int switches = 0, activations = 0;
