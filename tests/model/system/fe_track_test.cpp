@@ -65,7 +65,7 @@ double dft_amplitude(const std::vector<double>& x, double dt, double f) {
 }
 }  // namespace
 
-TEST_CASE("FE track: sleeper passing dominates the wheel load; windows move", "[system][fe]") {
+TEST_CASE("FE track: sleeper passing dominates the wheel load, windows move", "[system][fe]") {
   // 300 km/h over 0.6 m bays: f_s = V / 0.6 = 138.9 Hz. Rail loss factor 0.02 (the preset's).
   const double v = 83.333;
   auto cfg = test::fe_track_config(70, v, 4.0);

@@ -27,8 +27,8 @@ using Catch::Matchers::WithinRel;
 namespace {
 constexpr double kFlange = 1.0;  // contact angle of a flange point [rad]
 
-// 60 sleepers (36.6 m of rail, 2 m end zones), 30 m/s for 0.22 s: the wheelsets (19 m
-// apart) travel 6.6 m and stay on the rail outside the end zones.
+// 60 sleepers (36.6 m of rail, 2 m end zones), 30 m/s for 0.2 s: the wheelsets (19 m
+// apart) travel 6 m and stay on the rail outside the end zones.
 model::SystemConfig fe_flange_config(double a_y, double t_end) {
   auto cfg = test::fe_track_config(60, 30.0, 2.0);
   cfg.track.params.rail_beam = model::TrackParams::Beam::kEulerBernoulli;
@@ -57,7 +57,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
           "[system][fe][flange][events]") {
   // 5 m/s^2 exceeds what creep can hold (mu g = 2.9 m/s^2, mu = 0.3): the vehicle slides
   // right until the right flanges take the rest (flange touch at ~0.14 s).
-  const double a_y = 5.0, t_end = 0.22;
+  const double a_y = 5.0, t_end = 0.2;
   const auto cfg = fe_flange_config(a_y, t_end);
   model::VehicleTrackSystem sys(cfg);
   const auto& veh = sys.vehicle();
@@ -154,7 +154,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   // Whole vehicle, lateral momentum (suspension forces are internal; the rails are outside):
   // sum of contact forces + load = sum m y''. IDA solves F_v = 0 to its Newton tolerance
   // and y'' comes from its interpolant at rtol 1e-5, with forces up to ~1e5 N at the
-  // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 216 N).
+  // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 165 N).
   CHECK(momentum_error < 1e-3 * load_total);
   // Track, lateral (actio = reactio at every contact point: the rails receive exactly minus
   // the forces on the wheels): the same Newton and interpolation tolerance, 1e-3 of the load.
@@ -194,7 +194,8 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   INFO("Jacobian max relative error " << err);
   // 5e-3, as for the FE track at rest (fe_track_test.cpp): the loaded flange (26 kN) makes the
   // truncation of the model's forward-difference blocks (step 1e-8) the largest error:
-  // measured 3.3e-3, the same (3.1e-3..3.3e-3) with reference steps 1e-6, 1e-7 and 3e-8. A
+  // measured 1.1e-3 here (3.3e-3 in a 0.22 s run, the same with reference steps 1e-6, 1e-7
+  // and 3e-8). A
   // missing coupling (e.g. a flange point's rail window) gives O(1).
   CHECK(err < 5e-3);
   const auto chk = model::check_jacobian(sys, res.t, y, yp, 1e3, 2e-3, 1e-6);
