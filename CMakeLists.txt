@@ -59,7 +59,7 @@ target_link_libraries(railflex_solvers PUBLIC railflex_model railflex_io fmt::fm
   SUNDIALS::ida_shared SUNDIALS::idas_shared SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsolklu_shared
-  SUNDIALS::sunlinsoldense_shared Boost::boost)
+  SUNDIALS::sunlinsoldense_shared Boost::boost klu)
 
 # Boost 1.74 uBLAS (odeint's rosenbrock4) uses std::allocator::construct, removed in
 # C++20: this one file is compiled as C++17 (solvers/rosenbrock4_core.hpp).
@@ -71,7 +71,7 @@ railflex_library(railflex_run run)
 target_link_libraries(railflex_run PUBLIC railflex_io railflex_solvers)
 
 railflex_library(railflex_identification identification)
-target_link_libraries(railflex_identification PUBLIC railflex_solvers railflex_io Ceres::ceres)
+target_link_libraries(railflex_identification PUBLIC railflex_run Ceres::ceres)
 
 # cli/: the railflex executable; every command registers itself (cli/command.hpp).
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -47,7 +47,7 @@ struct IntegratorOptions {
   double initial_step = 0.0;    // 0: the integrator's estimate
   long max_steps = 10'000'000;  // over the whole solve
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
-  std::size_t dense_limit = 64;    // Auto picks dense up to this size, KLU above
+  std::size_t dense_limit = 64;  // Auto picks dense up to this size, KLU above
   // m of the layout y = [q, v, s] for KluReduced when the system does not declare it
   // (0: DaeSystem::num_positions()).
   std::size_t second_order_positions = 0;
@@ -76,9 +76,10 @@ struct SolverStatistics {
   long nonlinear_conv_fails = 0;
   long root_evals = 0;
   long events = 0;
-  long symbolic_factorisations = 0;  // KLU symbolic analyses (1 + pattern changes)
-  long linear_system_size = 0;       // order of the factorised matrix (n, or n - m reduced)
-  long factor_nnz = 0;               // non-zeros of the last sparse LU factors (KLU)
+  long symbolic_factorisations = 0;   // KLU symbolic analyses (1 + pattern changes)
+  long linear_system_size = 0;        // order of the factorised matrix (n, or n - m reduced)
+  long factor_nnz = 0;                // non-zeros of the last sparse LU factors (KLU)
+  long pivoting_factorisations = -1;  // reduced KLU: factorisations with fresh pivots (-1: n/a)
   double last_step = 0.0;
   int last_order = 0;
   double t = 0.0;  // time reached

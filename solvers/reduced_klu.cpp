@@ -1,33 +1,70 @@
 #include "solvers/reduced_klu.hpp"
 
-#include <sunlinsol/sunlinsol_klu.h>
+#include <fmt/format.h>
+#include <klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
-
-#include "solvers/sundials_handles.hpp"
 
 namespace railflex::solvers {
 
 using model::Index;
 
+static_assert(std::is_same_v<Index, SuiteSparse_long>, "KLU's index type is model::Index");
+
 struct ReducedKlu::Impl {
-  SUNContext ctx = nullptr;
   Index n = 0, m = 0, nr = 0;
-  sun::Vector xr, br;
   std::vector<double> bq;  // copy of b_q (x and b may alias)
-  sun::Matrix r;           // reduced matrix R (CSC, nr x nr)
-  sun::LinearSolver klu;   // KLU on R
+  std::vector<double> rb;  // reduced right-hand side, solved in place by KLU
+  // Reduced matrix R (CSC, nr x nr) and its KLU factorisation.
+  std::vector<Index> r_col, r_row;
+  std::vector<double> r_val;
+  klu_l_common common{};
+  klu_l_symbolic* symbolic = nullptr;
+  klu_l_numeric* numeric = nullptr;
   SUNLinearSolver shell = nullptr;
   // Scatter maps from the values of J to those of R: R[direct_dst] += J[direct_src],
   // R[scaled_dst] += J[scaled_src] / cj (the q columns, row scaled_row of R, column scaled_col).
   std::vector<Index> direct_src, direct_dst, scaled_src, scaled_dst, scaled_row, scaled_col;
   std::vector<Index> diag_k, minus_k;  // positions of (i, i) and (i, m + i), i < m
   double inv_cj = 0.0;                 // 1 / cj of the last setup
+  double cj_pivots = 0.0;              // cj at the last factorisation with pivoting
+  long pivoting_factorisations = 0, refactorisations = 0;
+
+  ~Impl() { free_factors(); }
+  void free_factors() {
+    if (numeric) klu_l_free_numeric(&numeric, &common);
+    if (symbolic) klu_l_free_symbolic(&symbolic, &common);
+  }
+
+  // Numeric factorisation. R = cj M + C + K / cj changes character with cj (mass- or
+  // stiffness-dominated), so pivots chosen at one cj can be poor at another: KLU's refactor
+  // (same pivots) is used while cj stays within a factor 2 of the cj of the last pivoting
+  // factorisation and KLU's cheap reciprocal condition estimate (min/max |U_ii|) stays above
+  // eps^(2/3); otherwise R is factorised afresh with pivoting. Measured on the paper's sleeper
+  // case started from rest: SUNDIALS' policy (re-pivot only if condest also exceeds
+  // eps^(-2/3)) kept pivots that stalled Newton at t = 1.6 ms (tests/solvers/reduced_klu_test).
+  int factorise(double cj) {
+    const double ratio = cj_pivots > 0.0 ? cj / cj_pivots : 0.0;
+    if (numeric && ratio > 0.5 && ratio < 2.0) {
+      ++refactorisations;
+      if (klu_l_refactor(r_col.data(), r_row.data(), r_val.data(), symbolic, numeric, &common) &&
+          klu_l_rcond(symbolic, numeric, &common) && common.rcond > kMinRcond)
+        return SUNLS_SUCCESS;
+    }
+    if (numeric) klu_l_free_numeric(&numeric, &common);
+    numeric = klu_l_factor(r_col.data(), r_row.data(), r_val.data(), symbolic, &common);
+    ++pivoting_factorisations;
+    if (!numeric) return SUNLS_PACKAGE_FAIL_REC;  // singular: IDA retries with a smaller step
+    cj_pivots = cj;
+    return SUNLS_SUCCESS;
+  }
+  static constexpr double kMinRcond = 3.7e-11;  // eps^(2/3)
 
   int setup(SUNMatrix a_mat) {
     const double* a = SM_DATA_S(a_mat);
@@ -37,28 +74,26 @@ struct ReducedKlu::Impl {
     for (Index i = 0; i < m; ++i)
       if (a[diag_k[i]] != cj || a[minus_k[i]] != -1.0) return SUNLS_ILL_INPUT;
     inv_cj = 1.0 / cj;
-    double* rv = SM_DATA_S(r.get());
-    std::fill_n(rv, SM_NNZ_S(r.get()), 0.0);
-    for (std::size_t k = 0; k < direct_src.size(); ++k) rv[direct_dst[k]] += a[direct_src[k]];
+    std::fill(r_val.begin(), r_val.end(), 0.0);
+    for (std::size_t k = 0; k < direct_src.size(); ++k) r_val[direct_dst[k]] += a[direct_src[k]];
     for (std::size_t k = 0; k < scaled_src.size(); ++k)
-      rv[scaled_dst[k]] += a[scaled_src[k]] * inv_cj;
-    return SUNLinSolSetup(klu.get(), r.get());
+      r_val[scaled_dst[k]] += a[scaled_src[k]] * inv_cj;
+    return factorise(cj);
   }
 
-  int solve(SUNMatrix a_mat, N_Vector x_vec, N_Vector b_vec, double tol) {
+  int solve(SUNMatrix a_mat, N_Vector x_vec, N_Vector b_vec) {
+    if (!numeric) return SUNLS_PACKAGE_FAIL_UNREC;
     const double* a = SM_DATA_S(a_mat);
     const double* b = N_VGetArrayPointer(b_vec);
     double* x = N_VGetArrayPointer(x_vec);
-    double* rb = N_VGetArrayPointer(br.get());
     std::copy_n(b, m, bq.data());
-    std::copy_n(b + m, nr, rb);
+    std::copy_n(b + m, nr, rb.data());
     for (std::size_t k = 0; k < scaled_src.size(); ++k)
       rb[scaled_row[k]] -= a[scaled_src[k]] * bq[static_cast<std::size_t>(scaled_col[k])] * inv_cj;
-    const int rc = SUNLinSolSolve(klu.get(), r.get(), xr.get(), br.get(), tol);
-    if (rc != SUNLS_SUCCESS) return rc;
-    const double* rx = N_VGetArrayPointer(xr.get());
-    std::copy_n(rx, nr, x + m);
-    for (Index i = 0; i < m; ++i) x[i] = (bq[static_cast<std::size_t>(i)] + rx[i]) * inv_cj;
+    if (!klu_l_solve(symbolic, numeric, nr, 1, rb.data(), &common)) return SUNLS_PACKAGE_FAIL_REC;
+    std::copy_n(rb.data(), nr, x + m);
+    for (Index i = 0; i < m; ++i)
+      x[i] = (bq[static_cast<std::size_t>(i)] + rb[static_cast<std::size_t>(i)]) * inv_cj;
     return SUNLS_SUCCESS;
   }
 };
@@ -68,14 +103,12 @@ namespace {
 ReducedKlu::Impl* impl_of(SUNLinearSolver s) { return static_cast<ReducedKlu::Impl*>(s->content); }
 SUNLinearSolver_Type reduced_gettype(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID reduced_getid(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int reduced_initialize(SUNLinearSolver s) { return SUNLinSolInitialize(impl_of(s)->klu.get()); }
+int reduced_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
 int reduced_setup(SUNLinearSolver s, SUNMatrix a) { return impl_of(s)->setup(a); }
-int reduced_solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, realtype tol) {
-  return impl_of(s)->solve(a, x, b, tol);
+int reduced_solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, realtype) {
+  return impl_of(s)->solve(a, x, b);
 }
-sunindextype reduced_lastflag(SUNLinearSolver s) {
-  return SUNLinSolLastFlag(impl_of(s)->klu.get());
-}
+sunindextype reduced_lastflag(SUNLinearSolver) { return 0; }
 int reduced_free(SUNLinearSolver) { return 0; }  // owned by ReducedKlu
 
 }  // namespace
@@ -84,13 +117,13 @@ ReducedKlu::ReducedKlu(SUNContext ctx, std::size_t n, std::size_t m) : impl_(new
   if (m == 0 || 2 * m > n)
     throw std::invalid_argument("ReducedKlu: need 0 < 2 m <= n (layout y = [q, v, s])");
   auto& d = *impl_;
-  d.ctx = ctx;
   d.n = static_cast<Index>(n);
   d.m = static_cast<Index>(m);
   d.nr = d.n - d.m;
-  d.xr = sun::make_vector(d.nr, ctx);
-  d.br = sun::make_vector(d.nr, ctx);
   d.bq.assign(m, 0.0);
+  d.rb.assign(static_cast<std::size_t>(d.nr), 0.0);
+  klu_l_defaults(&d.common);
+  d.common.ordering = 0;  // AMD on R + R^T: R is structurally symmetric on the coupled model
   d.shell = SUNLinSolNewEmpty(ctx);
   if (!d.shell) throw std::runtime_error("SUNLinSolNewEmpty failed");
   d.shell->content = impl_.get();
@@ -110,12 +143,13 @@ ReducedKlu::~ReducedKlu() {
 
 SUNLinearSolver ReducedKlu::get() const { return impl_->shell; }
 std::size_t ReducedKlu::reduced_size() const { return static_cast<std::size_t>(impl_->nr); }
-long ReducedKlu::reduced_nnz() const { return impl_->r ? SM_NNZ_S(impl_->r.get()) : 0; }
+long ReducedKlu::reduced_nnz() const { return static_cast<long>(impl_->r_row.size()); }
 long ReducedKlu::factor_nnz() const {
-  if (!impl_->klu) return 0;
-  const auto* num = static_cast<const sun_klu_numeric*>(SUNLinSol_KLUGetNumeric(impl_->klu.get()));
+  const auto* num = impl_->numeric;
   return num ? static_cast<long>(num->lnz + num->unz + num->nzoff) : 0;
 }
+long ReducedKlu::pivoting_factorisations() const { return impl_->pivoting_factorisations; }
+long ReducedKlu::refactorisations() const { return impl_->refactorisations; }
 
 bool ReducedKlu::has_layout(const model::SparsityPattern& p, std::size_t m_in) {
   const auto m = static_cast<Index>(m_in);
@@ -171,24 +205,15 @@ void ReducedKlu::set_pattern(const model::SparsityPattern& p) {
         d.direct_src.push_back(k), d.direct_dst.push_back(dst);
       }
     }
-  const Index nnz = std::max<Index>(rp.nnz(), 1);
-  if (!d.r) {
-    d.r = sun::Matrix(SUNSparseMatrix(d.nr, d.nr, nnz, CSC_MAT, d.ctx));
-    if (!d.r) throw std::runtime_error("SUNSparseMatrix failed");
-  } else if (SUNLinSol_KLUReInit(d.klu.get(), d.r.get(), nnz, SUNKLU_REINIT_FULL) !=
-             SUNLS_SUCCESS) {
-    throw std::runtime_error("SUNLinSol_KLUReInit failed");
-  }
-  std::copy(rp.col_ptr().begin(), rp.col_ptr().end(), SM_INDEXPTRS_S(d.r.get()));
-  std::copy(rp.row_idx().begin(), rp.row_idx().end(), SM_INDEXVALS_S(d.r.get()));
-  std::fill_n(SM_DATA_S(d.r.get()), nnz, 0.0);
-  if (!d.klu) {
-    d.klu = sun::LinearSolver(SUNLinSol_KLU(d.xr.get(), d.r.get(), d.ctx));
-    if (!d.klu) throw std::runtime_error("SUNLinSol_KLU failed");
-    // AMD on R + R^T: R is structurally symmetric on the coupled model (M, C, K).
-    if (SUNLinSol_KLUSetOrdering(d.klu.get(), 0) != SUNLS_SUCCESS)
-      throw std::runtime_error("SUNLinSol_KLUSetOrdering failed");
-  }
+  d.r_col.assign(rp.col_ptr().begin(), rp.col_ptr().end());
+  d.r_row.assign(rp.row_idx().begin(), rp.row_idx().end());
+  d.r_val.assign(d.r_row.size(), 0.0);
+  d.free_factors();
+  d.cj_pivots = 0.0;
+  d.symbolic = klu_l_analyze(d.nr, d.r_col.data(), d.r_row.data(), &d.common);
+  if (!d.symbolic)
+    throw std::runtime_error(
+        fmt::format("ReducedKlu: KLU symbolic analysis failed (status {})", d.common.status));
 }
 
 }  // namespace railflex::solvers

@@ -7,6 +7,9 @@
 //   J_vq dq + J_vv dv + J_vs ds = b_v         ->  (J_vv + J_vq / cj) dv + J_vs ds
 //   J_sq dq + J_sv dv + J_ss ds = b_s               = b_v - J_vq b_q / cj   (same for s),
 //
+// KLU (Davis & Palamadai Natarajan, ACM TOMS 37 (2010) 36) is called directly: pivots are
+// chosen afresh when cj has moved by a factor 2 since they were chosen (see factorise()).
+//
 // and KLU factorises the reduced matrix R = J_{(v,s),(v,s)} + J_{(v,s),q} / cj of order n - m
 // instead of J of order n: on the coupled model R has the pattern of the structural matrices
 // (M, C, K), with smaller LU factors and half the triangular-solve work (docs/dae.md,
@@ -45,6 +48,8 @@ class ReducedKlu {
   std::size_t reduced_size() const;
   long reduced_nnz() const;  // non-zeros of R
   long factor_nnz() const;   // non-zeros of KLU's L + U (+ off-diagonal blocks), after a setup
+  long pivoting_factorisations() const;  // fresh factorisations (pivots chosen anew)
+  long refactorisations() const;         // attempts to reuse the last pivots
 
   struct Impl;  // public so the C callbacks in reduced_klu.cpp can reach it
 

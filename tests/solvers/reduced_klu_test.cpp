@@ -6,11 +6,14 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
+#include "io/run_case.hpp"
 #include "io/track_file.hpp"
+#include "run/system_factory.hpp"
 #include "solvers/ida_integrator.hpp"
 #include "solvers/sundials_handles.hpp"
 #include "wheelset_on_track.hpp"
@@ -156,4 +159,44 @@ TEST_CASE("IDA with the reduced solver follows the full-KLU trajectory on the FE
   for (double v : full.y) scale = std::max(scale, std::abs(v));
   for (std::size_t i = 0; i < full.y.size(); ++i)
     CHECK_THAT(red.y[i], WithinAbs(full.y[i], 1e-6 * scale));
+}
+
+TEST_CASE("IDA with the reduced solver starts the paper's FE sleeper case like the full solver") {
+  // The start from rest is where cj sweeps orders of magnitude (IDA's first step is
+  // 1e-3 (t_end - t0) = 3e-4 s for t_end = 0.3 s, then it falls to ~1e-10 s and climbs back):
+  // pivots chosen at one cj went stale at another and stalled Newton at t = 1.6 ms before the
+  // reduced solver re-pivoted on a cj change. 110 sleepers, 6 m end zones, run to 10 ms.
+  const auto c = railflex::io::load_run_case(
+      RAILFLEX_SOURCE_DIR "/cases/paper/sleeper-300-model1.toml", {"run.transient=0"}, 0.3);
+  auto run = [&](solvers::LinearSolverKind kind, double& force) {
+    auto sys = railflex::run::make_system(c);
+    auto opts = railflex::run::integrator_options(c.solver, *sys);
+    opts.linear_solver = kind;
+    solvers::IdaIntegrator ida(opts);
+    const auto names = sys->output_names();
+    const auto it = std::find_if(names.begin(), names.end(), [](const std::string& s) {
+      return s.starts_with("w1l_normal_force");
+    });
+    REQUIRE(it != names.end());
+    std::vector<double> out(names.size());
+    solvers::SolveRequest req;
+    req.t_end = 0.3;
+    // From t0 = 0 like `railflex run`: IDACalcIC's step then also follows from t_end.
+    for (int k = 0; k <= 10; ++k) req.output_times.push_back(1e-3 * k);
+    req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
+      sys->outputs(t, y, yp, out);
+      force = out[static_cast<std::size_t>(it - names.begin())];
+      return t < 0.01 - 1e-12;  // stop at 10 ms
+    };
+    return ida.solve(*sys, req);
+  };
+  double f_full = 0, f_red = 0;
+  const auto full = run(solvers::LinearSolverKind::Klu, f_full);
+  const auto red = run(solvers::LinearSolverKind::KluReduced, f_red);
+  INFO("full: " << full.stats.to_string() << "\nreduced: " << red.stats.to_string());
+  CHECK(red.reason == solvers::StopReason::ObserverRequest);  // reached 10 ms
+  CHECK(red.t >= 0.01);
+  CHECK(red.stats.linear_system_size < full.stats.linear_system_size);
+  // Both solve the case at its rtol 1e-5: the wheel load (~69 kN) agrees to a few rtol of it.
+  CHECK_THAT(f_red, Catch::Matchers::WithinRel(f_full, 1e-4));
 }
