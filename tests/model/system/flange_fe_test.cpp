@@ -70,7 +70,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
     req.output_times.push_back(i * 1e-3);
   double n_flange = 0, angle = 0, momentum_error = 0, load_total = 0;
   double rail_torsion = 0;  // rail roll under the most loaded flange [rad]
-  double rail_v = 0, ws_y = 0, ws_roll = 0, ws_yaw = 0;
+  double rail_v = 0, ws_y = 0, ws_roll = 0, ws_yaw = 0, wheel_lateral = 0;
   // Track, lateral: the rows of the lateral translations (rails, sleepers) of M v' + C v + K q
   // sum to the lateral load the track receives (internal springs cancel; the Hermite
   // translation shape functions of a rail element sum to 1, so the consistent nodal loads
@@ -105,6 +105,11 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
           ws_roll = y[static_cast<std::size_t>(b.index[model::BodyDofs::kRoll])];
           ws_yaw = y[static_cast<std::size_t>(b.index[model::BodyDofs::kYaw])];
         }
+        wheel_lateral = 0;  // lateral force of this wheel on its rail, all points [N]
+        for (int k = 0; k < sys.points_per_wheel(); ++k) {
+          model::WheelContactState sk;
+          if (sys.contact_state(t, y, c % 8 + 8 * k, sk)) wheel_lateral -= sk.force_track[1];
+        }
       }
     }
     for (int b = 0; b < 7; ++b) {
@@ -137,10 +142,11 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
                              << sys.pattern_switches() << ", max flange force " << n_flange
                              << " N at " << angle * 180 / M_PI << " deg (rigid geometry "
                              << ref_angle * 180 / M_PI << " deg, rail roll " << rail_torsion
-                             << " rad, rail v " << rail_v << " m, ws y " << ws_y << " roll "
-                             << ws_roll << " yaw " << ws_yaw << "), momentum error "
-                             << momentum_error << " N of " << load_total
-                             << " N load, track lateral balance error " << track_error << " N");
+                             << " rad, wheel on rail F_y " << wheel_lateral << " N, rail v "
+                             << rail_v << " m, ws y " << ws_y << " roll " << ws_roll << " yaw "
+                             << ws_yaw << "), momentum error " << momentum_error << " N of "
+                             << load_total << " N load, track lateral balance error " << track_error
+                             << " N");
   CHECK_THAT(res.t, WithinAbs(t_end, 1e-12));  // the run reaches t_end
   CHECK(activations >= 1);                     // the flange event fired
   CHECK(n_flange > 1e4);                       // the flange carries load [N]
