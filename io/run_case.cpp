@@ -309,6 +309,7 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     throw InputError(fmt::format("{}: run.transient = {} s must be shorter than run.t_end = {} s",
                                  run.where("transient"), c.run.transient, c.run.t_end));
   c.run.sample_rate = positive(run, "sample_rate", "output sampling rate in Hz");
+  c.run.fade_in = non_negative_or(run, "fade_in", 2.0, "m");
   // Default start: the rear wheelset 5 m (8 sleeper bays) past the end zone.
   c.run.x_start = run.number_or("x_start", c.track.end_zone + vehicle_half_length(c.vehicle) + 5.0);
 

@@ -61,6 +61,9 @@ struct RunSettings {
   double x_start = 0.0;      // m, track position of the vehicle centre at t = 0
   double transient = 0.0;    // s excluded from statistics
   double sample_rate = 0.0;  // Hz
+  // m: the irregularities fade in (raised cosine) over this length from the leading wheel's
+  // start position, so that the start is the static equilibrium on the undisturbed track.
+  double fade_in = 2.0;
 };
 
 struct SolverSettings {

@@ -58,7 +58,12 @@ model::SystemConfig system_config(const io::RunCase& c) {
   s.contact.friction = c.contact.friction;
   s.contact.youngs_modulus = c.contact.youngs_modulus;
   s.contact.poisson_ratio = c.contact.poisson_ratio;
-  if (c.irregularity && c.irregularity->size() > 0) s.irregularity = c.irregularity;
+  // Irregularities start at the leading wheel's position at t = 0 (raised-cosine fade over
+  // run.fade_in): every wheel starts on the undisturbed track, where the static equilibrium
+  // is solved (issue 7); the wheelsets behind enter them one after another.
+  if (c.irregularity && c.irregularity->size() > 0)
+    s.irregularity = std::make_shared<model::FadedIrregularity>(
+        c.irregularity, c.run.x_start + io::vehicle_half_length(c.vehicle), c.run.fade_in);
   s.speed = c.run.speed;
   s.start_position = c.run.x_start;
   return s;

@@ -124,3 +124,24 @@ void TabulatedIrregularity::add_to(double x, RailOffsets& out) const noexcept {
 }
 
 }  // namespace railflex::model
+
+namespace railflex::model {
+
+void FadedIrregularity::add_to(double x, RailOffsets& out) const noexcept {
+  if (x < x0_) return;
+  const RailOffsets r = inner_->at(x);
+  double w = 1.0, dw = 0.0;
+  if (length_ > 0.0 && x < x0_ + length_) {
+    const double a = M_PI * (x - x0_) / length_;
+    w = 0.5 * (1.0 - std::cos(a));
+    dw = 0.5 * M_PI / length_ * std::sin(a);
+  }
+  for (int s = 0; s < 2; ++s) {
+    out.z[s] += w * r.z[s];
+    out.y[s] += w * r.y[s];
+    out.dz_dx[s] += w * r.dz_dx[s] + dw * r.z[s];
+    out.dy_dx[s] += w * r.dy_dx[s] + dw * r.y[s];
+  }
+}
+
+}  // namespace railflex::model

@@ -66,6 +66,25 @@ class Irregularity {
   virtual double x_end() const noexcept { return std::numeric_limits<double>::infinity(); }
 };
 
+// An irregularity switched on ahead of the vehicle (the start is the static equilibrium on
+// the undisturbed track, issue 7): the inner offsets times a raised-cosine window
+//   w(x) = 0 (x < x0),  (1 - cos(pi (x - x0) / L)) / 2 (x0 <= x < x0 + L),  1 beyond,
+// slopes d(w r)/dx = w r' + w' r, so offsets and slopes are continuous. L = 0: a step at x0.
+class FadedIrregularity final : public Irregularity {
+ public:
+  FadedIrregularity(std::shared_ptr<const Irregularity> inner, double x0, double length)
+      : inner_(std::move(inner)), x0_(x0), length_(length) {}
+  void add_to(double x, RailOffsets& out) const noexcept override;
+  double x_begin() const noexcept override { return inner_->x_begin(); }
+  double x_end() const noexcept override { return inner_->x_end(); }
+  double fade_start() const noexcept { return x0_; }
+  double fade_length() const noexcept { return length_; }
+
+ private:
+  std::shared_ptr<const Irregularity> inner_;
+  double x0_, length_;
+};
+
 // Sum of several irregularities (e.g. a PSD realisation plus a harmonic defect).
 class IrregularitySum final : public Irregularity {
  public:

@@ -107,7 +107,7 @@ TEST_CASE("compare runs every solver on a coupled case file, failed settings kep
   // leaves the contact's domain after 4 steps: RHS failure of the nested contact solve).
   const std::string args = kRigidCase +
                            " --set wheelset.model=1 --t-end 0.03 --solvers ida,cvode,zhai,genalpha"
-                           " --tolerances 1e-6 --steps 2e-5,5e-3 --channel wheel1.normal_force"
+                           " --tolerances 1e-7 --steps 2e-5,5e-3 --channel wheel1.normal_force"
                            " --out " +
                            dir.string();
   auto r = compare_cli(args);
@@ -124,13 +124,14 @@ TEST_CASE("compare runs every solver on a coupled case file, failed settings kep
     return rows[0];
   };
   for (const auto& [solver, setting] :
-       {std::pair{"ida", "1e-06"}, {"cvode", "1e-06"}, {"zhai", "2e-05"}, {"genalpha", "2e-05"}}) {
+       {std::pair{"ida", "1e-07"}, {"cvode", "1e-07"}, {"zhai", "2e-05"}, {"genalpha", "2e-05"}}) {
     const auto x = row(solver, setting);
     INFO(solver);
     CHECK(x[2] == "ok");
-    // Every method converges to the IDA 1e-10 reference: IDA/CVODE at 1e-6 (global error
-    // ~10-100 tol) and Zhai/generalized-alpha at 2e-5 s (measured 2e-5 .. 1e-4 on the rigid
-    // example, second order) are within 1e-3 of the wheel-load RMS (~70 N of 70 kN).
+    // Every method converges to the IDA 1e-10 reference: IDA/CVODE at 1e-7 (measured 1.4e-4 /
+    // 3.5e-4, global error ~1e3 tol while the leading wheel enters the faded-in irregularity)
+    // and Zhai/generalized-alpha at 2e-5 s (measured 1e-5, second order) are within 1e-3 of
+    // the wheel-load RMS (~70 N of 70 kN).
     CHECK(std::stod(x[7]) < 1e-3);
   }
   const auto z = row("zhai", "0.005");
