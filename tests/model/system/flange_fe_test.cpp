@@ -208,3 +208,76 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   INFO(chk.summary());
   CHECK(chk.outside_count == 0);  // every coupling of the active points is in the pattern
 }
+
+namespace {
+// Mean flange normal force of the right (flanging) wheels over [t_from, t_end] and the mean
+// flange contact angle (force-weighted), on rigid rails or the FE track.
+struct QuasiStaticFlange {
+  double force = 0, angle = 0, t = 0;
+  double lateral_right = 0, lateral_left = 0;  // mean lateral force of the wheels on the rails [N]
+  long dropped = 0;
+};
+QuasiStaticFlange quasi_static_flange(bool fe, double a_y, double t_from, double t_end) {
+  auto cfg = fe_flange_config(a_y, t_end);
+  if (!fe) cfg.track = model::TrackConfig{}, cfg.start_position = 0;
+  model::VehicleTrackSystem sys(cfg);
+  solvers::IdaIntegrator ida(test::coupled_ida_options(sys, 1e-5, 1e-8));
+  solvers::SolveRequest req;
+  req.t_end = t_end;
+  for (int i = 1; i <= static_cast<int>(std::lround(t_end / 1e-3)); ++i)
+    req.output_times.push_back(i * 1e-3);
+  QuasiStaticFlange out;
+  double nf = 0, moment = 0;
+  int samples = 0;
+  req.observer = [&](double t, std::span<const double> y, std::span<const double>) {
+    if (t < t_from - 1e-12) return true;
+    ++samples;
+    for (int c = 0; c < 8 * sys.points_per_wheel(); ++c) {
+      model::WheelContactState st;
+      if (c % 2 == 1 && sys.contact_state(t, y, c, st)) {
+        out.lateral_right -= st.force_track[1];
+        if (st.contact_angle > kFlange)
+          nf += st.normal_force, moment += st.normal_force * st.contact_angle;
+      } else if (c % 2 == 0 && sys.contact_state(t, y, c, st)) {
+        out.lateral_left -= st.force_track[1];
+      }
+    }
+    return true;
+  };
+  const auto res = ida.solve(sys, req);
+  out.t = res.t;
+  out.force = nf / std::max(samples, 1);
+  out.lateral_right /= std::max(samples, 1), out.lateral_left /= std::max(samples, 1);
+  out.angle = nf > 0 ? moment / nf : 0;
+  out.dropped = sys.dropped_loaded_contacts();
+  return out;
+}
+}  // namespace
+
+TEST_CASE("FE track flange contact: quasi-static flange force as on rigid rails",
+          "[system][fe][flange][.][slow]") {
+  // a_y = 3.5 m/s^2 (as the rigid-rail test) for 0.5 s: flange touch at ~0.2 s, then the
+  // flanges carry the load creep cannot hold. Mean over the last 0.1 s.
+  const double a_y = 3.5, t_end = 0.5, t_from = 0.4;
+  const auto fe = quasi_static_flange(true, a_y, t_from, t_end);
+  const auto rigid = quasi_static_flange(false, a_y, t_from, t_end);
+  INFO("mean flange force of the right wheels: FE "
+       << fe.force << " N at " << fe.angle * 180 / M_PI << " deg, rigid " << rigid.force << " N at "
+       << rigid.angle * 180 / M_PI << " deg; lateral right/left: FE " << fe.lateral_right << " / "
+       << fe.lateral_left << " N, rigid " << rigid.lateral_right << " / " << rigid.lateral_left
+       << " N");
+  CHECK_THAT(fe.t, WithinAbs(t_end, 1e-12));
+  CHECK_THAT(rigid.t, WithinAbs(t_end, 1e-12));
+  CHECK(fe.dropped == 0);
+  CHECK(rigid.force > 1e4);
+  CHECK(fe.force > 5e3);  // the flanges carry load on the FE track too [N]
+  // The right (flanging) wheels take the lateral load on both tracks (the balance: sum F_y =
+  // load - inertia); the vehicle's remaining lateral acceleration over the window differs by
+  // a few % of the load between the two transients: 5 %. (Measured 154.8 vs 157.9 kN.) How
+  // the wheel splits it between its points differs: on the FE track the rail rolls outward
+  // (~13 mrad) and the flange (> 1 rad) carries a third of the rigid-rail flange force, the
+  // rest goes through the lower-angle points (docs/coupled-model.md).
+  CHECK_THAT(fe.lateral_right, WithinRel(rigid.lateral_right, 0.05));
+  // Rail roll under the flange (~13 mrad at 26 kN, the first test) turns the angle: 1.2 deg.
+  CHECK_THAT(fe.angle, WithinAbs(rigid.angle, 1.2 * M_PI / 180));
+}
