@@ -254,7 +254,7 @@ QuasiStaticFlange quasi_static_flange(bool fe, double a_y, double t_from, double
 }
 }  // namespace
 
-TEST_CASE("FE track flange contact: quasi-static flange force as on rigid rails",
+TEST_CASE("FE track flange contact: quasi-static lateral load sharing as on rigid rails",
           "[system][fe][flange][.][slow]") {
   // a_y = 3.5 m/s^2 (as the rigid-rail test) for 0.5 s: flange touch at ~0.2 s, then the
   // flanges carry the load creep cannot hold. Mean over the last 0.1 s.
