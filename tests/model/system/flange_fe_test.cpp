@@ -274,9 +274,9 @@ TEST_CASE("FE track flange contact: quasi-static lateral load sharing as on rigi
   // The right (flanging) wheels take the lateral load on both tracks (the balance: sum F_y =
   // load - inertia); the vehicle's remaining lateral acceleration over the window differs by
   // a few % of the load between the two transients: 5 %. (Measured 154.8 vs 157.9 kN.) How
-  // the wheel splits it between its points differs: on the FE track the rail rolls outward
-  // (~13 mrad) and the flange (> 1 rad) carries a third of the rigid-rail flange force, the
-  // rest goes through the lower-angle points (docs/coupled-model.md).
+  // the wheel splits it between its points differs: on the FE track the flange (> 1 rad)
+  // carries a third of the rigid-rail flange force, the rest passes through the other points
+  // and creep (not analysed yet, docs/coupled-model.md).
   CHECK_THAT(fe.lateral_right, WithinRel(rigid.lateral_right, 0.05));
   // Rail roll under the flange (~13 mrad at 26 kN, the first test) turns the angle: 1.2 deg.
   CHECK_THAT(fe.angle, WithinAbs(rigid.angle, 1.2 * M_PI / 180));
