@@ -22,7 +22,9 @@ struct CaseSimulator::Impl {
   mutable long runs = 0;
 
   std::vector<std::string> overrides(std::span<const double> theta) const {
-    std::vector<std::string> sets = spec.sets;
+    // The run's statistics window plays no part in a fit (and may exceed the fitted span).
+    std::vector<std::string> sets{"run.transient=0"};
+    sets.insert(sets.end(), spec.sets.begin(), spec.sets.end());
     for (std::size_t j = 0; j < theta.size(); ++j)
       sets.push_back(fmt::format("{}={:.17g}", spec.parameter_names[j], theta[j]));
     return sets;

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -70,6 +71,12 @@ class SimulationCost final : public ceres::CostFunction {
 
  private:
   bool residuals_at(const double* u, double* r) const {
+    // Ceres evaluates the accepted trial point again with its Jacobian: reuse the residuals.
+    const auto m = static_cast<std::size_t>(num_residuals());
+    if (!last_u_.empty() && std::equal(last_u_.begin(), last_u_.end(), u)) {
+      std::copy(last_r_.begin(), last_r_.end(), r);
+      return true;
+    }
     for (std::size_t j = 0; j < scaling_.size(); ++j) theta_[j] = scaling_[j].theta(u[j]);
     ++sims_;
     bool ok = false;
@@ -90,8 +97,13 @@ class SimulationCost final : public ceres::CostFunction {
         if (!std::isfinite(r[i])) ok = false;
       }
     }
-    if (!ok) ++failed_;
-    return ok;
+    if (!ok) {
+      ++failed_;
+      return false;
+    }
+    last_u_.assign(u, u + scaling_.size());
+    last_r_.assign(r, r + m);
+    return true;
   }
 
   const std::vector<Observation>& obs_;
@@ -100,7 +112,7 @@ class SimulationCost final : public ceres::CostFunction {
   double step_;
   long& sims_;
   long& failed_;
-  mutable std::vector<double> theta_, plus_, minus_;
+  mutable std::vector<double> theta_, plus_, minus_, last_u_, last_r_;
   mutable std::vector<std::vector<double>> predicted_;
 };
 

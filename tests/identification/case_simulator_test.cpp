@@ -60,8 +60,7 @@ TEST_CASE("a case simulation for a fit is deterministic and its parameter reache
   // A 30 % softer pad changes the sleeper-passing response of the axle box by far more than
   // IDA's tolerance (1e-5): at least 1 % of its RMS (measured 36 %).
   CHECK(diff > 0.01 * rms(a[0]));
-  CHECK_THAT(sim.resolved_case(std::vector<double>{0.7 * kz}),
-             Catch::Contains("kz = 45500000"));
+  CHECK_THAT(sim.resolved_case(std::vector<double>{0.7 * kz}), Catch::Contains("kz = 45500000"));
 }
 
 TEST_CASE("a fit rejects an unknown parameter key or channel before simulating") {

@@ -49,11 +49,11 @@ TEST_CASE("a straight-line fit equals closed-form least squares, with its standa
   REQUIRE(r.converged);
   REQUIRE(r.covariance_ok);
   // The model is linear in u, so central differences are exact up to round-off, and
-  // Levenberg–Marquardt stops once the relative cost change is below 1e-10: with cost ~ n/2 the
-  // distance to the normal-equation solution is at most std_error * sqrt(2 * 1e-10 * 20)
-  // = 6e-5 std_error ~ 1e-6 (measured 1.4e-8).
-  CHECK_THAT(r.estimate[0], WithinAbs(a, 1e-6));
-  CHECK_THAT(r.estimate[1], WithinAbs(b, 1e-6));
+  // Levenberg–Marquardt stops once the relative cost change is below 1e-8: with cost ~ n/2 the
+  // distance to the normal-equation solution is at most std_error * sqrt(2 * 1e-8 * 20)
+  // = 6e-4 std_error ~ 1e-5 (measured 1.4e-8).
+  CHECK_THAT(r.estimate[0], WithinAbs(a, 1e-5));
+  CHECK_THAT(r.estimate[1], WithinAbs(b, 1e-5));
   CHECK_THAT(r.std_error[0], WithinRel(sigma * std::sqrt(1.0 / n + tbar * tbar / sxx), 1e-6));
   CHECK_THAT(r.std_error[1], WithinRel(sigma / std::sqrt(sxx), 1e-6));
   // corr(a, b) = -tbar / sqrt(tbar^2 + Sxx / n).
