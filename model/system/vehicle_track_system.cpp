@@ -94,11 +94,12 @@ struct VehicleTrackSystem::Impl {
   SystemConfig cfg;
   Vehicle vehicle;
   WheelsetGeometry geom;
-  int nv = 0;  // vehicle DOFs
-  int nm = 0;  // modes per wheelset
-  int nq = 0;  // all generalised coordinates
-  int n = 0;   // unknowns
-  int s0 = 0;  // first contact parameter
+  int nv = 0;              // vehicle DOFs
+  int nm = 0;              // modes per wheelset
+  int nq = 0;              // all generalised coordinates
+  double spin_radius = 0;  // rolling radius of the free-rolling centred wheelset [m] (solve_static)
+  int n = 0;               // unknowns
+  int s0 = 0;              // first contact parameter
   std::vector<int> mode_ids;
   std::vector<double> mode_mass, mode_omega, mode_zeta;
   double estar = 0, gmod = 0;
@@ -338,7 +339,7 @@ bool VehicleTrackSystem::Impl::eval_contact(double t, std::span<const double> y,
   const Vec3 arm = cp.wheel_point - centre;
   const Vec3 axis(-std::sin(pyaw) * std::cos(proll), std::cos(pyaw) * std::cos(proll),
                   std::sin(proll));
-  const Vec3 omega = Vec3(vroll, 0, vyaw) + (-V / pair.r0 + vspin) * axis;
+  const Vec3 omega = Vec3(vroll, 0, vyaw) + (-V / spin_radius + vspin) * axis;
   // The rim's longitudinal modal velocity (bending in the x-y plane) enters the creepage as the
   // longitudinal creep force's virtual work enters the modal forces (phi_x F_x below).
   const MaterialPointMotion wheel = material_point_motion(Vec3(V + vx, vy, vz), omega, arm);
@@ -650,12 +651,19 @@ void VehicleTrackSystem::Impl::solve_static() {
     for (int i = 0; i < nqv; ++i) y_static[static_cast<std::size_t>(i)] = q0(i);
     // Profiles need not touch at z = 0: lower each wheelset by its smallest gap there.
     double g0 = 0;
+    std::array<double, 2> r_centred{};
     for (int side = 0; side < 2; ++side) {
       const ContactSet set = find_contacts(geom.pair(side ? Side::right : Side::left),
                                            pose_vector(WheelsetPose{}, RailPose{}), RailPose{});
       if (set.count == 0) throw ModelError("static equilibrium: the wheels do not meet the rails");
       g0 = std::max(g0, set.points[0].gap);
+      r_centred[static_cast<std::size_t>(side)] = set.points[0].rolling_radius;
     }
+    // Free rolling: the wheelsets spin at V / r_s with r_s from the centred contact (not the
+    // nominal r0 of the geometry file, which the profiles need not meet: S1002 on 60E1 at 1:40
+    // rolls 0.23 mm below it, and V / r0 braked every wheel with a creepage of 5e-4, a
+    // quarter of mu N); the static solve below refines r_s to zero net longitudinal creep.
+    spin_radius = 0.5 * (r_centred[0] + r_centred[1]);
     for (const auto& d : rdof) y_static[static_cast<std::size_t>(d[1])] += g0;
     if (track) {
       // FE track: its deflection under an eighth of the vehicle weight per wheel, and the
@@ -751,68 +759,103 @@ void VehicleTrackSystem::Impl::solve_static() {
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   bool analysed = false;
   Triplets jt;
-  int it = 0;
-  // Newton with an active-set update of the extra contact points after every step: a
-  // candidate closer than h_on becomes active (the pattern holds every slot).
-  for (; it < 80; ++it) {
-    if (it > 0) {
-      std::span<double> ys(y_static);
-      if (classify_points(0.0, ys, nullptr) && !eval(y_static, r))
-        throw ModelError("static equilibrium: contact evaluation failed after a contact switch");
-    }
-    const double r0n = norm(r);
-    if (!jacobian(0.0, y_static, 0.0, values))
-      throw ModelError("static equilibrium: contact evaluation failed (Jacobian)");
-    // Reduced matrix: rows = equations of the unknowns (v-row of q_i, g rows), cols = unknowns.
-    jt.clear();
-    const auto cp = pattern.col_ptr();
-    const auto ri = pattern.row_idx();
-    for (Index col = 0; col < n; ++col) {
-      const int jc = red[static_cast<std::size_t>(col)];
-      if (jc < 0) continue;
-      for (Index k = cp[col]; k < cp[col + 1]; ++k) {
-        const Index row = ri[k];
-        int ir = -1;
-        if (row >= nq && row < 2 * nq) ir = red[static_cast<std::size_t>(row - nq)];
-        if (row >= s0) ir = red[static_cast<std::size_t>(row)];
-        if (ir >= 0) jt.emplace_back(ir, jc, values[static_cast<std::size_t>(k)]);
-      }
-    }
-    SpMat jac(nu, nu);
-    jac.setFromTriplets(jt.begin(), jt.end());
-    jac.makeCompressed();
-    if (!analysed) lu.analyzePattern(jac), analysed = true;
-    lu.factorize(jac);
-    if (lu.info() != Eigen::Success)
-      throw ModelError("static equilibrium: singular Newton matrix (" + lu.lastErrorMessage() +
-                       ")");
-    const Eigen::VectorXd dz = lu.solve(-r);
-    double lam = 1.0;
-    bool ok = false;
-    for (int ls = 0; ls < 30 && !ok; ++ls, lam *= 0.5) {
-      std::vector<double> yt = y_static;
-      for (int j = 0; j < nu; ++j)
-        yt[static_cast<std::size_t>(unk[static_cast<std::size_t>(j)])] += lam * dz(j);
-      if (eval(yt, r1) && norm(r1) < (1 - 1e-4 * lam) * r0n + 1e-300) {
-        y_static = yt, r = r1, ok = true;
-      }
-    }
-    if (!ok) {
-      // Stuck (e.g. a point not yet in the active set): switch contacts if that helps.
-      std::span<double> ys(y_static);
-      if (classify_points(0.0, ys, nullptr) && eval(y_static, r)) continue;
-      break;
-    }
-    if (dz.lpNorm<Eigen::Infinity>() < 1e-13) {
-      std::span<double> ys(y_static);
-      if (classify_points(0.0, ys, nullptr)) {
-        if (!eval(y_static, r)) throw ModelError("static equilibrium: contact switch failed");
+  int it = 0, total_it = 0;
+  // Free rolling: the spin V / spin_radius must leave no net longitudinal creep force at the
+  // static state. Two tread points per wheel (S1002 on 60E1) roll on different radii, so the
+  // radius is the creep-weighted mean: secant steps on F_x(spin_radius) around the Newton solve.
+  auto total_fx = [&](double& normal) {
+    double fx = 0.0;
+    normal = 0.0;
+    for (int c = 0; c < kSlots; ++c) {
+      if (!slots[static_cast<std::size_t>(c % kContacts)][static_cast<std::size_t>(c / kContacts)]
+               .active)
         continue;
-      }
-      ++it;
-      break;
+      WheelContactState st;
+      if (!eval_contact(0.0, y_static, c, nullptr, nullptr, &st))
+        throw ModelError("static equilibrium: contact evaluation failed (free rolling)");
+      fx += st.creep_fx, normal += st.normal_force;
     }
+    return fx;
+  };
+  for (int pass = 0; pass < 4; ++pass) {
+    if (pass > 0 && !eval(y_static, r))
+      throw ModelError("static equilibrium: contact evaluation failed (free rolling)");
+    // Newton with an active-set update of the extra contact points after every step: a
+    // candidate closer than h_on becomes active (the pattern holds every slot).
+    for (; it < 80; ++it) {
+      if (it > 0) {
+        std::span<double> ys(y_static);
+        if (classify_points(0.0, ys, nullptr) && !eval(y_static, r))
+          throw ModelError("static equilibrium: contact evaluation failed after a contact switch");
+      }
+      const double r0n = norm(r);
+      if (!jacobian(0.0, y_static, 0.0, values))
+        throw ModelError("static equilibrium: contact evaluation failed (Jacobian)");
+      // Reduced matrix: rows = equations of the unknowns (v-row of q_i, g rows), cols = unknowns.
+      jt.clear();
+      const auto cp = pattern.col_ptr();
+      const auto ri = pattern.row_idx();
+      for (Index col = 0; col < n; ++col) {
+        const int jc = red[static_cast<std::size_t>(col)];
+        if (jc < 0) continue;
+        for (Index k = cp[col]; k < cp[col + 1]; ++k) {
+          const Index row = ri[k];
+          int ir = -1;
+          if (row >= nq && row < 2 * nq) ir = red[static_cast<std::size_t>(row - nq)];
+          if (row >= s0) ir = red[static_cast<std::size_t>(row)];
+          if (ir >= 0) jt.emplace_back(ir, jc, values[static_cast<std::size_t>(k)]);
+        }
+      }
+      SpMat jac(nu, nu);
+      jac.setFromTriplets(jt.begin(), jt.end());
+      jac.makeCompressed();
+      if (!analysed) lu.analyzePattern(jac), analysed = true;
+      lu.factorize(jac);
+      if (lu.info() != Eigen::Success)
+        throw ModelError("static equilibrium: singular Newton matrix (" + lu.lastErrorMessage() +
+                         ")");
+      const Eigen::VectorXd dz = lu.solve(-r);
+      double lam = 1.0;
+      bool ok = false;
+      for (int ls = 0; ls < 30 && !ok; ++ls, lam *= 0.5) {
+        std::vector<double> yt = y_static;
+        for (int j = 0; j < nu; ++j)
+          yt[static_cast<std::size_t>(unk[static_cast<std::size_t>(j)])] += lam * dz(j);
+        if (eval(yt, r1) && norm(r1) < (1 - 1e-4 * lam) * r0n + 1e-300) {
+          y_static = yt, r = r1, ok = true;
+        }
+      }
+      if (!ok) {
+        // Stuck (e.g. a point not yet in the active set): switch contacts if that helps.
+        std::span<double> ys(y_static);
+        if (classify_points(0.0, ys, nullptr) && eval(y_static, r)) continue;
+        break;
+      }
+      if (dz.lpNorm<Eigen::Infinity>() < 1e-13) {
+        std::span<double> ys(y_static);
+        if (classify_points(0.0, ys, nullptr)) {
+          if (!eval(y_static, r)) throw ModelError("static equilibrium: contact switch failed");
+          continue;
+        }
+        ++it;
+        break;
+      }
+    }
+    total_it += it;
+    double normal = 0.0;
+    const double fx = total_fx(normal);
+    // 1e-6 of the load: the creepage ~1e-8, far below any dynamic creepage.
+    if (std::abs(fx) < 1e-6 * normal || norm(r) > 1e-6) break;
+    const double r_saved = spin_radius, dr = 1e-7 * spin_radius;
+    spin_radius = r_saved + dr;
+    double n1 = 0.0;
+    const double fx1 = total_fx(n1);
+    spin_radius = r_saved;
+    if (fx1 == fx) break;
+    spin_radius = r_saved - fx * dr / (fx1 - fx);
+    it = 0;
   }
+  it = total_it;
   slots_init = slots;
   fe = fe_saved;
   static_iters = it;
