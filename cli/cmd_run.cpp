@@ -83,6 +83,8 @@ int run(const RunOptions& o) {
   d.solver_name = c.solver.name;
   d.resolved_case_toml = c.resolved_toml;
   d.channel_units = rr::channel_units(*system);
+  d.model_figures = [&system] { return rr::model_figures(*system); };
+  d.inputs = c.inputs;
   d.spectrum_channels = {"w1l_normal_force", "w1l_vertical_force", "w1l_lateral_force"};
   d.progress = o.quiet ? nullptr : &std::cerr;
   const auto r = rr::run_simulation(*system, *integrator, d);

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <sstream>
 
+#include "io/sha256.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -44,7 +47,222 @@ void collect_leaves(const toml::table& t, const std::string& prefix,
   }
 }
 
+// One part of a dotted key: a name and the array indices after it ("segments[2]").
+struct KeyPart {
+  std::string name;
+  std::vector<std::size_t> index;
+};
+
+bool bare_key_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-';
+}
+
+// "a.b[2].c" -> {a}, {b, [2]}, {c}. `what` names the key in messages (e.g. "--set 'a.b=1'").
+std::vector<KeyPart> split_key(std::string_view key, std::string_view what) {
+  auto bad = [&](std::string_view why) {
+    return InputError(fmt::format(
+        "{}: {}; expected a dotted key of bare names (letters, digits, _ and -) with optional "
+        "0-based array indices, e.g. track.pad.kz or wheelset.modes[1]",
+        what, why));
+  };
+  std::vector<KeyPart> parts;
+  std::size_t i = 0;
+  while (true) {
+    KeyPart p;
+    while (i < key.size() && bare_key_char(key[i])) p.name += key[i++];
+    if (p.name.empty()) throw bad(fmt::format("empty or invalid name at position {}", i + 1));
+    while (i < key.size() && key[i] == '[') {
+      const std::size_t close = key.find(']', i);
+      if (close == std::string_view::npos) throw bad("'[' without ']'");
+      const std::string_view digits = key.substr(i + 1, close - i - 1);
+      std::size_t n = 0;
+      const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+      if (digits.empty() || r.ec != std::errc() || r.ptr != digits.data() + digits.size())
+        throw bad(fmt::format("'[{}]' is not an array index (an integer >= 0)", digits));
+      p.index.push_back(n);
+      i = close + 1;
+    }
+    parts.push_back(std::move(p));
+    if (i == key.size()) break;
+    if (key[i] != '.') throw bad(fmt::format("unexpected '{}' at position {}", key[i], i + 1));
+    ++i;
+  }
+  return parts;
+}
+
+// The node a part's indices lead to, starting at `n` (the node of part.name).
+toml::node* follow_index(toml::node* n, const KeyPart& part, std::string_view what) {
+  std::string sofar = part.name;
+  for (std::size_t k : part.index) {
+    auto* arr = n ? n->as_array() : nullptr;
+    if (!arr)
+      throw InputError(fmt::format("{}: '{}' is not an array, it cannot be indexed", what, sofar));
+    if (k >= arr->size())
+      throw InputError(fmt::format("{}: index {} is out of range: '{}' has {} element{} (0-based "
+                                   "indices 0..{})",
+                                   what, k, sofar, arr->size(), arr->size() == 1 ? "" : "s",
+                                   arr->size() == 0 ? 0 : arr->size() - 1));
+    n = arr->get(k);
+    sofar += fmt::format("[{}]", k);
+  }
+  return n;
+}
+
+// The table at the parts' path below `t`, created where missing (not through arrays).
+toml::table* walk_tables(toml::table* t, const std::vector<KeyPart>& parts, std::size_t count,
+                         std::string_view what) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const KeyPart& part = parts[i];
+    toml::node* n = t->get(part.name);
+    if (!n) {
+      if (!part.index.empty())
+        throw InputError(fmt::format("{}: there is no array '{}' to index", what, part.name));
+      n = &t->insert_or_assign(part.name, toml::table{}).first->second;
+    }
+    n = follow_index(n, part, what);
+    t = n->as_table();
+    if (!t) throw InputError(fmt::format("{}: '{}' is not a table", what, part.name));
+  }
+  return t;
+}
+
+// --- resolved text ----------------------------------------------------------------------------
+
+std::string quote_key(std::string_view k) {
+  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), bare_key_char);
+  if (bare) return std::string(k);
+  std::string s = "\"";
+  for (char c : k) {
+    if (c == '"' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s + "\"";
+}
+
+std::string quote_string(std::string_view v) {
+  std::string s = "\"";
+  for (unsigned char c : v) {
+    switch (c) {
+      case '"': s += "\\\""; break;
+      case '\\': s += "\\\\"; break;
+      case '\n': s += "\\n"; break;
+      case '\t': s += "\\t"; break;
+      case '\r': s += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f)
+          s += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+        else
+          s += static_cast<char>(c);
+    }
+  }
+  return s + "\"";
+}
+
+// Shortest text that reads back as the same double (std::to_chars), always a TOML float.
+std::string format_double(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string format_value(const toml::node& n);
+
+std::string format_inline_table(const toml::table& t) {
+  std::string s = "{ ";
+  bool first = true;
+  for (const auto& [k, v] : t) {
+    s += (first ? "" : ", ") + quote_key(k.str()) + " = " + format_value(v);
+    first = false;
+  }
+  return s + (first ? "}" : " }");
+}
+
+std::string format_value(const toml::node& n) {
+  if (auto v = n.value_exact<std::string>()) return quote_string(*v);
+  if (auto v = n.value_exact<std::int64_t>()) return std::to_string(*v);
+  if (auto v = n.value_exact<double>()) return format_double(*v);
+  if (auto v = n.value_exact<bool>()) return *v ? "true" : "false";
+  if (const auto* a = n.as_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < a->size(); ++i)
+      s += (i ? ", " : "") + format_value(*a->get(i));
+    return s + "]";
+  }
+  if (const auto* t = n.as_table()) return format_inline_table(*t);
+  std::ostringstream os;  // dates and times: toml++'s own form
+  if (const auto* d = n.as_date()) os << *d;
+  if (const auto* d = n.as_time()) os << *d;
+  if (const auto* d = n.as_date_time()) os << *d;
+  return os.str();
+}
+
+struct Writer {
+  const std::map<std::string, std::string>* leaf_notes;
+  const std::map<std::string, std::vector<std::string>>* table_notes;
+  std::ostringstream out;
+
+  void comments(const std::string& key) {
+    const auto it = table_notes->find(key);
+    if (it == table_notes->end()) return;
+    for (const auto& line : it->second) out << "# " << line << '\n';
+  }
+  std::string trailing(const std::string& key) const {
+    const auto it = leaf_notes->find(key);
+    return it == leaf_notes->end() || it->second.empty() ? "" : "  # " + it->second;
+  }
+  static bool is_aot(const toml::node& n) {
+    const auto* a = n.as_array();
+    return a && !a->empty() && a->is_array_of_tables();
+  }
+  // A table: `path` is its dotted key (with array indices, for the notes), `hpath` its header
+  // name (quoted parts, no indices), `aot` whether it is an element of an array of tables.
+  void table(const toml::table& t, const std::string& path, const std::string& hpath, bool aot,
+             const std::vector<std::string>& order) {
+    bool has_leaf = false;
+    for (const auto& [k, v] : t) has_leaf = has_leaf || (!v.is_table() && !is_aot(v));
+    const bool noted = table_notes->count(path) > 0;
+    if (!hpath.empty() && (has_leaf || noted || t.empty() || aot)) {
+      out << '\n';
+      comments(path);
+      out << (aot ? "[[" : "[") << hpath << (aot ? "]]" : "]") << '\n';
+    } else if (noted) {
+      out << '\n';
+      comments(path);
+    }
+    for (const auto& [k, v] : t) {
+      if (v.is_table() || is_aot(v)) continue;
+      const std::string key = join_key(path, k.str());
+      out << quote_key(k.str()) << " = " << format_value(v) << trailing(key) << '\n';
+    }
+    std::vector<std::string> names;
+    for (const auto& o : order)
+      if (t.contains(o)) names.push_back(o);
+    for (const auto& [k, v] : t)
+      if (std::find(names.begin(), names.end(), k.str()) == names.end())
+        names.emplace_back(k.str());
+    for (const auto& name : names) {
+      const toml::node& v = *t.get(name);
+      const std::string key = join_key(path, name);
+      const std::string hkey = hpath.empty() ? quote_key(name) : hpath + "." + quote_key(name);
+      if (const auto* sub = v.as_table()) {
+        table(*sub, key, hkey, false, {});
+      } else if (is_aot(v)) {
+        const auto& arr = *v.as_array();
+        for (std::size_t i = 0; i < arr.size(); ++i)
+          table(*arr.get(i)->as_table(), fmt::format("{}[{}]", key, i), hkey, true, {});
+      }
+    }
+  }
+};
+
 }  // namespace
+
+// --- CaseTable --------------------------------------------------------------------------------
 
 const std::filesystem::path& CaseTable::file() const { return owner_->path_; }
 
@@ -52,14 +270,51 @@ std::string CaseTable::full_key(std::string_view key) const { return join_key(pr
 
 std::string CaseTable::where(std::string_view key) const {
   const toml::node* n = key.empty() ? static_cast<const toml::node*>(table_) : node(key);
-  if (n && n->source().begin.line > 0)
-    return fmt::format("{}:{}", file().string(), n->source().begin.line);
-  return file().string();
+  return owner_->where_of(key.empty() ? prefix_ : full_key(key), n);
 }
 
 const toml::node* CaseTable::node(std::string_view key) const { return table_->get(key); }
 
 void CaseTable::mark(std::string_view key) const { owner_->used_.insert(full_key(key)); }
+
+void CaseTable::allow(std::string_view key) const { mark(key); }
+
+void CaseTable::apply_default(std::string_view key, toml::node&& value) const {
+  value.visit([&](auto&& v) { table_->insert_or_assign(key, std::move(v)); });
+  owner_->origin_[full_key(key)] = {fmt::format("{} (default of '{}')", file().string(), full_key(key)),
+                                    "default"};
+}
+
+std::filesystem::path CaseTable::data_file(std::string_view key,
+                                           const std::filesystem::path& base_dir,
+                                           const std::string& role) const {
+  namespace fs = std::filesystem;
+  const std::string given = string(key, "a file path");
+  fs::path p(given);
+  if (p.is_relative()) p = base_dir / p;
+  if (!fs::exists(p))
+    throw InputError(fmt::format("{}: {} '{}': no such file {}", where(key), role, full_key(key),
+                                 p.string()));
+  const InputFile& in = owner_->record_input(role, p);
+  const std::string hash_key = std::string(key) + "_sha256";
+  mark(hash_key);
+  if (has(hash_key)) {
+    const std::string want = string(hash_key, "the file's sha256 (64 hex digits)");
+    if (want != in.sha256)
+      throw InputError(fmt::format(
+          "{}: {} {} has sha256 {}, but '{}' = \"{}\": the file changed since this case was "
+          "resolved, so the run would not reproduce it (restore the file, or remove the hash to "
+          "accept the new data)",
+          where(hash_key), role, in.path.string(), in.sha256, full_key(hash_key), want));
+  } else {
+    owner_->set_value(full_key(hash_key), toml::value<std::string>(in.sha256),
+                      "content hash, checked when the case is run");
+  }
+  if (in.path.string() != given)
+    owner_->set_value(full_key(key), toml::value<std::string>(in.path.string()),
+                      fmt::format("absolute path (given: {})", given));
+  return in.path;
+}
 
 bool CaseTable::has(std::string_view key) const { return node(key) != nullptr; }
 
@@ -75,7 +330,14 @@ double CaseTable::number(std::string_view key, std::string_view expected) const 
 // Optional keys are recorded even when absent, so a typo can be matched to them.
 double CaseTable::number_or(std::string_view key, double fallback) const {
   mark(key);
-  return has(key) ? number(key) : fallback;
+  if (!has(key)) apply_default(key, toml::value<double>(fallback));
+  return number(key);
+}
+
+double CaseTable::integer_or(std::string_view key, std::int64_t fallback) const {
+  mark(key);
+  if (!has(key)) apply_default(key, toml::value<std::int64_t>(fallback));
+  return number(key);
 }
 
 std::string CaseTable::string(std::string_view key, std::string_view expected) const {
@@ -89,14 +351,14 @@ std::string CaseTable::string(std::string_view key, std::string_view expected) c
 
 std::string CaseTable::string_or(std::string_view key, std::string_view fallback) const {
   mark(key);
-  return has(key) ? string(key) : std::string(fallback);
+  if (!has(key)) apply_default(key, toml::value<std::string>(std::string(fallback)));
+  return string(key);
 }
 
 bool CaseTable::boolean_or(std::string_view key, bool fallback) const {
   mark(key);
-  const toml::node* n = node(key);
-  if (!n) return fallback;
-  if (auto v = n->value<bool>()) return *v;
+  if (!has(key)) apply_default(key, toml::value<bool>(fallback));
+  if (auto v = node(key)->value<bool>()) return *v;
   throw InputError(fmt::format("{}: key '{}' must be true or false", where(key), full_key(key)));
 }
 
@@ -117,9 +379,9 @@ std::vector<double> CaseTable::numbers(std::string_view key, std::string_view ex
 }
 
 CaseTable CaseTable::table(std::string_view key) const {
-  const toml::node* n = node(key);
+  toml::node* n = table_->get(key);
   if (!n) throw InputError(fmt::format("{}: missing table [{}]", where(), full_key(key)));
-  const auto* t = n->as_table();
+  auto* t = n->as_table();
   if (!t) throw InputError(fmt::format("{}: '{}' must be a table", where(key), full_key(key)));
   return CaseTable(t, full_key(key), owner_);
 }
@@ -131,15 +393,34 @@ std::optional<CaseTable> CaseTable::optional_table(std::string_view key) const {
 }
 
 std::vector<CaseTable> CaseTable::tables(std::string_view key) const {
-  const toml::node* n = node(key);
+  toml::node* n = table_->get(key);
   if (!n) throw InputError(fmt::format("{}: missing array of tables [[{}]]", where(), full_key(key)));
-  const auto* arr = n->as_array();
+  auto* arr = n->as_array();
   if (!arr || !arr->is_array_of_tables())
     throw InputError(fmt::format("{}: '{}' must be an array of tables", where(key), full_key(key)));
   std::vector<CaseTable> out;
   for (std::size_t i = 0; i < arr->size(); ++i)
     out.push_back(CaseTable(arr->get(i)->as_table(), fmt::format("{}[{}]", full_key(key), i), owner_));
   return out;
+}
+
+// --- CaseFile ---------------------------------------------------------------------------------
+
+std::string CaseFile::where_of(const std::string& full_key, const toml::node* n) const {
+  // Text from a file (this one, or a preset merged in) knows its file and line.
+  if (n && n->source().begin.line > 0) {
+    const auto& p = n->source().path;
+    return fmt::format("{}:{}", p ? *p : path_.string(), n->source().begin.line);
+  }
+  // Else the origin of the key or of the closest enclosing key.
+  std::string k = full_key;
+  while (!k.empty()) {
+    if (const auto it = origin_.find(k); it != origin_.end()) return it->second.where;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    k.resize(cut);
+  }
+  return path_.string();
 }
 
 CaseFile CaseFile::load(const std::filesystem::path& path) {
@@ -175,22 +456,34 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
       throw InputError(fmt::format("--set '{}': expected key=value, e.g. track.pad.kz=6.5e7", a));
     const std::string key = a.substr(0, eq);
     const std::string value = a.substr(eq + 1);
-    toml::table* t = &table_;
-    std::size_t start = 0;
-    for (std::size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
-      const std::string part = key.substr(start, dot - start);
-      auto* node = t->get(part);
-      if (!node) node = &t->insert_or_assign(part, toml::table{}).first->second;
-      t = node->as_table();
-      if (!t) throw InputError(fmt::format("--set '{}': '{}' is not a table", a, part));
-    }
-    const std::string leaf = key.substr(start);
+    const std::string what = fmt::format("--set '{}'", a);
+    const auto parts = split_key(key, what);
+    toml::table* t = walk_tables(&table_, parts, parts.size() - 1, what);
+    toml::table parsed;
     try {
-      toml::table parsed = toml::parse("v = " + value);
-      t->insert_or_assign(leaf, *parsed.get("v"));
+      parsed = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
-      t->insert_or_assign(leaf, value);
+      parsed.insert_or_assign("v", value);  // not a TOML value: taken as a string
     }
+    toml::node& v = *parsed.get("v");
+    const KeyPart& leaf = parts.back();
+    if (leaf.index.empty()) {
+      v.visit([&](auto&& x) { t->insert_or_assign(leaf.name, std::move(x)); });
+    } else {
+      KeyPart array_part = leaf;
+      const std::size_t k = array_part.index.back();
+      array_part.index.pop_back();
+      toml::node* n = t->get(leaf.name);
+      if (!n) throw InputError(fmt::format("{}: there is no array '{}' to index", what, leaf.name));
+      auto* arr = follow_index(n, array_part, what)->as_array();
+      if (!arr)
+        throw InputError(fmt::format("{}: '{}' is not an array, it cannot be indexed", what,
+                                     key.substr(0, key.rfind('['))));
+      follow_index(n, leaf, what);  // range check with the full message
+      v.visit([&](auto&& x) { arr->replace(arr->begin() + static_cast<std::ptrdiff_t>(k), std::move(x)); });
+    }
+    origin_[key] = {what, "--set"};
+    if (!leaf.index.empty()) origin_.emplace(key.substr(0, key.rfind('[')), Origin{what, "--set"});
   }
 }
 
@@ -199,15 +492,15 @@ void CaseFile::check_all_used() const {
   collect_leaves(table_, "", leaves);
   std::vector<std::string> problems;
   for (const auto& [key, node] : leaves) {
-    if (used_.count(key)) continue;
+    // A key read as a whole (an array of numbers) covers its elements.
+    if (used_.count(key) || used_.count(key.substr(0, key.find('[')))) continue;
     std::string hint;
     std::size_t best = 3;
     for (const auto& u : used_) {
       const std::size_t d = edit_distance(key, u);
       if (d < best) best = d, hint = fmt::format(" (did you mean '{}'?)", u);
     }
-    problems.push_back(fmt::format("{}:{}: unknown key '{}'{}", path_.string(), node->source().begin.line,
-                                   key, hint));
+    problems.push_back(fmt::format("{}: unknown key '{}'{}", where_of(key, node), key, hint));
   }
   if (problems.empty()) return;
   std::string msg;
@@ -215,11 +508,99 @@ void CaseFile::check_all_used() const {
   throw InputError(msg);
 }
 
-std::string CaseFile::resolved_text() const {
-  std::ostringstream out;
-  out << toml::toml_formatter(table_);
-  out << '\n';
-  return out.str();
+namespace {
+void merge_tables(toml::table& into, toml::table& from) {
+  for (auto& [k, v] : from) {
+    toml::node* mine = into.get(k.str());
+    if (!mine) {
+      v.visit([&](auto&& x) { into.insert_or_assign(k.str(), std::move(x)); });
+    } else if (mine->is_table() && v.is_table()) {
+      merge_tables(*mine->as_table(), *v.as_table());
+    }  // else the case's own value wins
+  }
+}
+}  // namespace
+
+void CaseFile::merge(std::string_view into_key, CaseFile&& preset, std::string_view from_key,
+                     const std::string& note) {
+  toml::table* from = &preset.table_;
+  if (!from_key.empty()) {
+    const auto parts = split_key(from_key, preset.path_.string());
+    for (const auto& p : parts) {
+      toml::node* n = from->get(p.name);
+      from = n ? n->as_table() : nullptr;
+      if (!from)
+        throw InputError(fmt::format("{}: no [{}] table", preset.path_.string(), from_key));
+    }
+  }
+  toml::table* into = ensure_table(into_key).table_;
+  merge_tables(*into, *from);
+  if (!note.empty()) annotate(into_key, note);
+  // The preset's own overrides and defaults keep their origin under the new key.
+  for (auto& [k, o] : preset.origin_) {
+    std::string rest;
+    if (from_key.empty())
+      rest = "." + k;
+    else if (k.size() > from_key.size() && k.compare(0, from_key.size(), from_key) == 0 &&
+             (k[from_key.size()] == '.' || k[from_key.size()] == '['))
+      rest = k.substr(from_key.size());
+    else
+      continue;
+    origin_.emplace(into_key.empty() ? rest.substr(rest[0] == '.' ? 1 : 0)
+                                     : std::string(into_key) + rest,
+                    o);
+  }
+  for (auto& in : preset.inputs_) inputs_.push_back(std::move(in));
+}
+
+void CaseFile::erase(std::string_view key) {
+  const auto parts = split_key(key, path_.string());
+  toml::table* t = &table_;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i].name);
+    t = n ? n->as_table() : nullptr;
+    if (!t) return;
+  }
+  t->erase(parts.back().name);
+  origin_.erase(std::string(key));
+}
+
+void CaseFile::set_value(std::string_view key, toml::node&& value, const std::string& note) {
+  const auto parts = split_key(key, path_.string());
+  toml::table* t = walk_tables(&table_, parts, parts.size() - 1, path_.string());
+  value.visit([&](auto&& x) { t->insert_or_assign(parts.back().name, std::move(x)); });
+  origin_[std::string(key)] = {fmt::format("{} ('{}': {})", path_.string(), key, note), note};
+  used_.insert(std::string(key));
+}
+
+CaseTable CaseFile::ensure_table(std::string_view key) {
+  if (key.empty()) return root();
+  const auto parts = split_key(key, path_.string());
+  return CaseTable(walk_tables(&table_, parts, parts.size(), path_.string()), std::string(key),
+                   this);
+}
+
+void CaseFile::annotate(std::string_view table_key, const std::string& note) {
+  auto& v = notes_[std::string(table_key)];
+  std::istringstream lines(note);
+  for (std::string line; std::getline(lines, line);) v.push_back(line);
+}
+
+const InputFile& CaseFile::record_input(const std::string& role, const std::filesystem::path& path) {
+  const auto abs = std::filesystem::weakly_canonical(std::filesystem::absolute(path));
+  inputs_.push_back({role, abs, sha256_file(abs)});
+  return inputs_.back();
+}
+
+std::string CaseFile::resolved_text(const std::string& header,
+                                    const std::vector<std::string>& root_order) const {
+  std::map<std::string, std::string> leaf_notes;
+  for (const auto& [k, o] : origin_) leaf_notes[k] = o.note;
+  Writer w{&leaf_notes, &notes_, {}};
+  std::istringstream lines(header);
+  for (std::string line; std::getline(lines, line);) w.out << "# " << line << '\n';
+  w.table(table_, "", "", false, root_order);
+  return w.out.str();
 }
 
 }  // namespace railflex::io

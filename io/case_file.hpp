@@ -1,19 +1,26 @@
 #pragma once
 // TOML case and part files with named, addressable parameters.
 //
-// Every value is reached by a dotted key ("track.pad.kz"). `--set key=value`
-// overrides are applied before reading. Every key the code reads is recorded, so
-// a key that nobody reads (a typo) is reported with its file and line.
+// Every value is reached by a dotted key ("track.pad.kz", array elements "wheelset.modes[1]",
+// "wheelset.fe.axle.segments[2].radius"). `--set key=value` overrides are applied before reading.
+// Every key the code reads is recorded, so a key that nobody reads (a typo) is reported with its
+// file and line. Presets (part files) are merged into a case's tables (merge()); a default the
+// reader applies is written into the table (number_or() etc.), so resolved_text() is the complete,
+// self-contained case that was run (docs/run.md, "Resolved case").
 
 #include <toml++/toml.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "io/input_file.hpp"
 
 namespace railflex::io {
 
@@ -28,28 +35,42 @@ class CaseTable {
   std::string string(std::string_view key, std::string_view expected = "a string") const;
   CaseTable table(std::string_view key) const;
 
+  // Optional values: when absent, the fallback is written into the table as an applied default
+  // (it appears in the resolved case, marked "# default").
   double number_or(std::string_view key, double fallback) const;
+  double integer_or(std::string_view key, std::int64_t fallback) const;  // default as integer
   std::string string_or(std::string_view key, std::string_view fallback) const;
   bool boolean_or(std::string_view key, bool fallback) const;
   std::optional<CaseTable> optional_table(std::string_view key) const;
   std::vector<double> numbers(std::string_view key, std::string_view expected = "an array of numbers") const;
   std::vector<CaseTable> tables(std::string_view key) const;  // array of tables
+  // Marks an optional key as known without applying a default (read later, or only sometimes).
+  void allow(std::string_view key) const;
+  // A data file named by the string `key` (relative to base_dir unless absolute): checks that it
+  // exists, writes the key back as an absolute path and `<key>_sha256` as its content hash; if
+  // the case already gives `<key>_sha256`, a different hash is an InputError (the data changed).
+  // Records the file as an input with `role`. Returns the absolute path.
+  std::filesystem::path data_file(std::string_view key, const std::filesystem::path& base_dir,
+                                  const std::string& role) const;
 
   bool has(std::string_view key) const;
   std::string full_key(std::string_view key) const;
   const toml::table& raw() const { return *table_; }
   const std::filesystem::path& file() const;
-  // "file:line" of a key (or of this table when key is empty), for messages.
+  CaseFile& owner() const { return *owner_; }
+  // "file:line" of a key (or of this table when key is empty), for messages. A key merged from a
+  // preset names the preset's file and line; one set by --set or applied as a default says so.
   std::string where(std::string_view key = {}) const;
 
  private:
   friend class CaseFile;
-  CaseTable(const toml::table* table, std::string prefix, CaseFile* owner)
+  CaseTable(toml::table* table, std::string prefix, CaseFile* owner)
       : table_(table), prefix_(std::move(prefix)), owner_(owner) {}
   const toml::node* node(std::string_view key) const;
   void mark(std::string_view key) const;
+  void apply_default(std::string_view key, toml::node&& value) const;
 
-  const toml::table* table_;
+  toml::table* table_;
   std::string prefix_;
   CaseFile* owner_;
 };
@@ -60,23 +81,58 @@ class CaseFile {
   static CaseFile load(const std::filesystem::path& path);
   static CaseFile parse(std::string_view text, const std::filesystem::path& name);
 
-  // Applies "a.b.c=value" overrides (value parsed as TOML, else taken as a string).
+  // Applies "a.b.c=value" overrides (value parsed as TOML, else taken as a string). A part may
+  // index an existing array: "a.b[2]=v" replaces element 2 (0-based), "a.t[1].k=v" sets key k of
+  // the second table of an array of tables. Bad forms throw InputError.
   void apply_overrides(const std::vector<std::string>& assignments);
 
   CaseTable root() { return CaseTable(&table_, "", this); }
   // Throws InputError listing every key that was never read, with its line and,
   // where one is close, the known key it was probably meant to be.
   void check_all_used() const;
-  // The case as resolved (file plus overrides), as TOML text.
-  std::string resolved_text() const;
+
+  // Merges the table `from_key` of `preset` ("" = its root) into this file's table `into_key`
+  // (created if missing): every key the table lacks is moved in, recursively into sub-tables;
+  // arrays count as values. Moved values keep their preset file and line for messages. `note`
+  // is written as a comment above the table in resolved_text().
+  void merge(std::string_view into_key, CaseFile&& preset, std::string_view from_key,
+             const std::string& note);
+  // Removes a key (e.g. a preset reference once it is expanded).
+  void erase(std::string_view key);
+  // Writes a value the reader derived (an absolute path, a hash, a preset value under another
+  // name); `note` is its trailing comment in resolved_text().
+  void set_value(std::string_view key, toml::node&& value, const std::string& note);
+  // The table at a dotted key, created (empty) if missing.
+  CaseTable ensure_table(std::string_view key);
+  // Comment lines above a table's header in resolved_text().
+  void annotate(std::string_view table_key, const std::string& note);
+  // Records a file the case depends on (hashes it).
+  const InputFile& record_input(const std::string& role, const std::filesystem::path& path);
+  const std::vector<InputFile>& inputs() const { return inputs_; }
+
+  // The case as resolved (file, overrides, merged presets, applied defaults) as TOML text:
+  // `header` (comment lines), then the tables in a fixed order (root_order first, then the
+  // others by name), each value with a trailing comment saying where it came from unless from
+  // the case file itself.
+  std::string resolved_text(const std::string& header = {},
+                            const std::vector<std::string>& root_order = {}) const;
   const std::filesystem::path& path() const { return path_; }
   const toml::table& table() const { return table_; }
 
  private:
   friend class CaseTable;
+  struct Origin {
+    std::string where;  // for messages, e.g. "--set 'run.speed=60'"
+    std::string note;   // trailing comment in resolved_text(), e.g. "--set"
+  };
+  std::string where_of(const std::string& full_key, const toml::node* n) const;
+
   toml::table table_;
   std::filesystem::path path_;
   std::set<std::string> used_;
+  std::map<std::string, Origin> origin_;  // values not from this file's text, by full key
+  std::map<std::string, std::vector<std::string>> notes_;  // table comments, by table key
+  std::vector<InputFile> inputs_;
 };
 
 }  // namespace railflex::io

@@ -67,7 +67,7 @@ std::unique_ptr<model::Irregularity> psd(const CaseTable& t) {
   } catch (const std::invalid_argument& e) {
     bad(t, "spectrum", e.what());
   }
-  const double cls = t.number_or("fra_class", 6);
+  const double cls = t.integer_or("fra_class", 6);
   if (cls != std::floor(cls) || cls < 1 || cls > 6) bad(t, "fra_class", "expected an integer 1..6");
   p.fra_class = static_cast<int>(cls);
   const std::string comps = t.string_or("components", "vertical,alignment,cross_level,gauge");
@@ -97,14 +97,15 @@ std::unique_ptr<model::Irregularity> psd(const CaseTable& t) {
                       "allow_unverified = true to use it anyway",
                       model::spectrum_family_name(p.family), model::component_name(c)));
   const auto valid = model::spectrum_validity(p.family);
-  p.lambda_min = t.has("lambda_min") ? positive(t, "lambda_min", "m") : valid.lambda_min;
-  t.number_or("lambda_min", 0.0);
-  p.lambda_max = t.has("lambda_max") ? positive(t, "lambda_max", "m") : valid.lambda_max;
-  t.number_or("lambda_max", 0.0);
-  const double n = t.number_or("n_waves", 2000);
+  // Default band: the spectrum's validity range.
+  t.number_or("lambda_min", valid.lambda_min);
+  p.lambda_min = positive(t, "lambda_min", "m");
+  t.number_or("lambda_max", valid.lambda_max);
+  p.lambda_max = positive(t, "lambda_max", "m");
+  const double n = t.integer_or("n_waves", 2000);
   if (n != std::floor(n) || n < 1 || n > 1e7) bad(t, "n_waves", "expected an integer >= 1");
   p.n_waves = static_cast<int>(n);
-  const double seed = t.number_or("seed", 1);
+  const double seed = t.integer_or("seed", 1);
   if (seed != std::floor(seed) || seed < 0 || seed > 9.007199254740992e15)
     bad(t, "seed", "expected an integer >= 0");
   p.seed = static_cast<std::uint64_t>(seed);
@@ -118,8 +119,8 @@ std::unique_ptr<model::Irregularity> psd(const CaseTable& t) {
   // Optional tabulation for speed: cubic Hermite on exact values and slopes.
   const double step = t.number_or("tabulate_step", 0.0);
   if (step < 0) bad(t, "tabulate_step", "must be >= 0 (m; 0 = evaluate the series exactly)");
-  t.number_or("x_begin", 0.0);
-  t.number_or("x_end", 0.0);
+  t.allow("x_begin");  // required only when tabulating
+  t.allow("x_end");
   if (step == 0) return irr;
   if (step > p.lambda_min / 8)
     bad(t, "tabulate_step",
@@ -147,8 +148,7 @@ std::unique_ptr<model::IrregularitySum> read_irregularities(const CaseTable& sec
     } else if (type == "psd") {
       sum->add(psd(t));
     } else if (type == "measured") {
-      std::filesystem::path file = t.string("file", "a CSV file path");
-      if (file.is_relative()) file = base_dir / file;
+      const std::filesystem::path file = t.data_file("file", base_dir, "measured irregularity");
       sum->add(std::make_unique<model::TabulatedIrregularity>(read_irregularity_csv(file)));
     } else {
       bad(t, "type", fmt::format("unknown type '{}' (expected harmonic, psd or measured)", type));

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "io/case_file.hpp"
+#include "io/wheelset_file.hpp"
 #include "io/excitation_file.hpp"
 #include "io/irregularity_file.hpp"
 #include "io/modal_file.hpp"
@@ -45,28 +46,6 @@ fs::path resolve(const fs::path& base, const std::string& p) {
   return path.is_absolute() ? path : base / path;
 }
 
-// Every leaf of a table as "dotted.key=value" (TOML literal), marking it as read.
-void flatten(const CaseTable& t, const std::string& prefix, std::vector<std::string>& out) {
-  for (const auto& [k, node] : t.raw()) {
-    const std::string key(k.str());
-    const std::string full = prefix.empty() ? key : prefix + "." + key;
-    if (node.is_table()) {
-      flatten(t.table(key), full, out);
-    } else if (node.is_string()) {
-      out.push_back(fmt::format("{}=\"{}\"", full, t.string(key)));
-    } else if (node.is_boolean()) {
-      out.push_back(fmt::format("{}={}", full, t.boolean_or(key, false) ? "true" : "false"));
-    } else if (node.is_integer()) {
-      out.push_back(fmt::format("{}={}", full, static_cast<long long>(t.number(key))));
-    } else if (node.is_floating_point()) {
-      out.push_back(fmt::format("{}={:.17g}", full, t.number(key)));
-    } else {
-      throw InputError(fmt::format("{}: {}: expected a number, string, boolean or table",
-                                   t.where(key), t.full_key(key)));
-    }
-  }
-}
-
 double positive(const CaseTable& t, const char* key, const char* what) {
   const double v = t.number(key, what);
   if (!(v > 0.0) || !std::isfinite(v))
@@ -83,8 +62,27 @@ double non_negative_or(const CaseTable& t, const char* key, double fallback, con
   return v;
 }
 
-void read_track(CaseTable root, const fs::path& base, TrackSettings& tr) {
-  const CaseTable t = root.table("track");
+// Loads a preset file named by `key` of table `t` (relative to base) and merges it into the
+// table (the case's keys win); the reference is removed and the file named above the table.
+fs::path expand_preset(CaseFile& file, const CaseTable& t, std::string_view key,
+                       const fs::path& base, const std::string& role, std::string_view expected) {
+  const fs::path path = resolve(base, t.string(key, expected));
+  if (!fs::exists(path))
+    throw InputError(fmt::format("{}: {}: {} '{}' not found", t.where(key), t.full_key(key), role,
+                                 path.string()));
+  CaseFile preset = CaseFile::load(path);
+  const InputFile& in = file.record_input(role, path);
+  const std::string table_key = t.full_key("");
+  file.erase(t.full_key(key));
+  const std::string into = table_key.substr(0, table_key.size() - 1);  // "track." -> "track"
+  file.merge(into, std::move(preset), "",
+             fmt::format("{}: keys the case does not set are from {}\n  {}\n  (sha256 {})", into,
+                         role, in.path.string(), in.sha256));
+  return in.path;
+}
+
+void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
+  const CaseTable t = file.ensure_table("track");
   const std::string kind = t.string_or("kind", "fe");
   if (kind == "rigid") {
     tr.kind = TrackKind::kRigid;
@@ -96,118 +94,150 @@ void read_track(CaseTable root, const fs::path& base, TrackSettings& tr) {
     throw InputError(fmt::format("{}: track.kind = \"{}\": expected \"fe\" or \"rigid\"",
                                  t.where("kind"), kind));
   tr.kind = TrackKind::kFiniteElement;
-  tr.preset = resolve(base, t.string("preset", "a track file path (cases/tracks/*.toml)"));
-  std::vector<std::string> overrides;
-  for (const auto& [k, node] : t.raw()) {
-    const std::string key(k.str());
-    if (key == "kind" || key == "preset") continue;
-    if (node.is_table())
-      flatten(t.table(key), key, overrides);
-    else
-      throw InputError(
-          fmt::format("{}: track.{}: unknown key; track overrides are tables of the track file, "
-                      "e.g. track.sleeper.count",
-                      t.where(key), key));
+  fs::path section_base = base;
+  if (t.has("preset")) {
+    tr.preset = expand_preset(file, t, "preset", base, "track preset",
+                              "a track file path (cases/tracks/*.toml)");
+    section_base = tr.preset.parent_path();  // rail.section is relative to the track file
+  } else if (!t.has("rail")) {
+    throw InputError(fmt::format(
+        "{}: track.kind = \"fe\" needs track.preset (a track file, cases/tracks/*.toml) or the "
+        "track tables inline ([track.rail], [track.sleeper], [track.pad], ...; docs/track.md)",
+        t.where()));
   }
-  tr.params = read_track_file(tr.preset, overrides);
+  expand_rail_section(file, "track", section_base);
+  tr.params = read_track_tables(file.ensure_table("track"), "track");
   tr.length = static_cast<double>(tr.params.sleeper_count + 1) * tr.params.sleeper_spacing;
   tr.end_zone = tr.params.ends.length;
 }
 
-void read_contact(CaseTable root, const fs::path& base, const model::VehicleParams& v,
+// A profile given by name (S1002, 60E1, cone-1:40) stays; a file becomes an absolute path with
+// its hash.
+std::string profile_spec(const CaseTable& t, const char* key, const char* fallback,
+                         const fs::path& base, const char* role) {
+  const std::string spec = t.string_or(key, fallback);
+  const bool is_file = spec.find('.') != std::string::npos || spec.find('/') != std::string::npos;
+  if (is_file) return t.data_file(key, base, role).string();
+  const std::string hash_key = std::string(key) + "_sha256";
+  t.allow(hash_key);
+  if (t.has(hash_key))
+    throw InputError(fmt::format("{}: {} applies to a profile file; '{}' is a built-in profile",
+                                 t.where(hash_key), t.full_key(hash_key), spec));
+  return spec;
+}
+
+void read_contact(CaseFile& file, const fs::path& base, const model::VehicleParams& v,
                   ContactSettings& c) {
-  const auto t = root.optional_table("contact");
-  c.geometry.r0 = v.wheel_radius;
-  if (!t) {
-    c.geometry.flange_back = 2.0 * (v.tape_circle_semi_spacing - c.geometry.tape_offset);
-    return;
+  const CaseTable t = file.ensure_table("contact");
+  if (t.has("geometry")) {
+    // The preset's values enter under the contact keys (the case's own keys win).
+    const fs::path path = resolve(base, t.string("geometry", "a geometry file path"));
+    const model::TrackGeometry g = load_track_geometry(path);
+    const InputFile& in = file.record_input("contact geometry preset", path);
+    file.erase("contact.geometry");
+    const std::pair<const char*, double> values[] = {{"gauge", g.gauge},
+                                                     {"inclination", g.inclination},
+                                                     {"flange_back", g.flange_back},
+                                                     {"tape_offset", g.tape_offset},
+                                                     {"r0", g.r0}};
+    for (const auto& [key, value] : values)
+      if (!t.has(key))
+        file.set_value(std::string("contact.") + key, toml::value<double>(value),
+                       "geometry preset");
+    file.annotate("contact",
+                  fmt::format("contact: gauge, inclination, flange_back, tape_offset and r0 not "
+                              "set in the case are from geometry preset\n  {}\n  (sha256 {})",
+                              in.path.string(), in.sha256));
   }
-  if (t->has("geometry")) {
-    c.geometry = load_track_geometry(resolve(base, t->string("geometry")));
-  } else {
-    // Without a preset, the flange back follows the vehicle's tape-circle spacing.
-    c.geometry.flange_back = 2.0 * (v.tape_circle_semi_spacing - c.geometry.tape_offset);
-    c.geometry.r0 = v.wheel_radius;
-  }
-  c.geometry.gauge = t->number_or("gauge", c.geometry.gauge);
-  c.geometry.inclination = t->number_or("inclination", c.geometry.inclination);
-  c.geometry.flange_back = t->number_or("flange_back", c.geometry.flange_back);
-  c.geometry.tape_offset = t->number_or("tape_offset", c.geometry.tape_offset);
-  c.geometry.r0 = t->number_or("r0", c.geometry.r0);
-  c.geometry.validate(t->where().c_str());
-  c.wheel_profile = t->string_or("wheel_profile", c.wheel_profile);
-  c.rail_profile = t->string_or("rail_profile", c.rail_profile);
-  if (t->has("rail_file_inclination")) c.rail_file_inclination = t->number("rail_file_inclination");
-  for (auto* spec : {&c.wheel_profile, &c.rail_profile}) {
-    // A file path is relative to the case; names (S1002, 60E1, cone-1:40) stay.
-    if (spec->find('.') != std::string::npos || spec->find('/') != std::string::npos)
-      *spec = resolve(base, *spec).string();
-  }
-  const std::string normal = t->string_or("normal", "hertz");
+  c.geometry.gauge = t.number_or("gauge", c.geometry.gauge);
+  c.geometry.inclination = t.number_or("inclination", c.geometry.inclination);
+  c.geometry.tape_offset = t.number_or("tape_offset", c.geometry.tape_offset);
+  // Without a preset, the flange back follows the vehicle's tape-circle spacing and r0 its
+  // wheel radius.
+  c.geometry.flange_back =
+      t.number_or("flange_back", 2.0 * (v.tape_circle_semi_spacing - c.geometry.tape_offset));
+  c.geometry.r0 = t.number_or("r0", v.wheel_radius);
+  c.geometry.validate(t.where().c_str());
+  c.wheel_profile = profile_spec(t, "wheel_profile", "S1002", base, "wheel profile");
+  c.rail_profile = profile_spec(t, "rail_profile", "60E1", base, "rail profile");
+  if (t.has("rail_file_inclination")) c.rail_file_inclination = t.number("rail_file_inclination");
+  t.allow("rail_file_inclination");
+  const std::string normal = t.string_or("normal", "hertz");
   if (!model::parse_normal_model(normal.c_str(), c.normal.model))
     throw InputError(
         fmt::format("{}: contact.normal = \"{}\": expected hertz, zhai-conical or "
                     "zhai-worn",
-                    t->where("normal"), normal));
-  c.normal.hunt_crossley_chi = non_negative_or(*t, "hunt_crossley_chi", 0.0, "s/m");
-  const std::string creep = t->string_or("creep", "she");
+                    t.where("normal"), normal));
+  c.normal.hunt_crossley_chi = non_negative_or(t, "hunt_crossley_chi", 0.0, "s/m");
+  const std::string creep = t.string_or("creep", "she");
   if (!model::parse_creep_law(creep.c_str(), c.creep))
     throw InputError(fmt::format(
         "{}: contact.creep = \"{}\": expected kalker, she (Kalker + Shen-Hedrick-Elkins), "
         "fastsim or polach",
-        t->where("creep"), creep));
-  c.friction = t->number_or("friction", c.friction);
-  c.youngs_modulus = t->number_or("youngs_modulus", c.youngs_modulus);
-  c.poisson_ratio = t->number_or("poisson_ratio", c.poisson_ratio);
+        t.where("creep"), creep));
+  c.friction = t.number_or("friction", c.friction);
+  c.youngs_modulus = t.number_or("youngs_modulus", c.youngs_modulus);
+  c.poisson_ratio = t.number_or("poisson_ratio", c.poisson_ratio);
   if (!(c.friction > 0.0) || !(c.youngs_modulus > 0.0) || !(c.poisson_ratio > 0.0) ||
       !(c.poisson_ratio < 0.5))
     throw InputError(
         fmt::format("{}: contact: friction and youngs_modulus must be > 0 and "
                     "0 < poisson_ratio < 0.5",
-                    t->where()));
+                    t.where()));
 }
 
-void read_wheelset(CaseTable root, const fs::path& base, WheelsetSettings& w) {
-  const auto t = root.optional_table("wheelset");
-  if (!t) return;  // Model I (rigid)
-  const double m = t->number_or("model", 1.0);
+void read_wheelset(CaseFile& file, const fs::path& base, WheelsetSettings& w) {
+  const CaseTable t = file.ensure_table("wheelset");
+  const double m = t.integer_or("model", 1);
   if (m != std::floor(m) || m < 1.0 || m > 4.0)
     throw InputError(
         fmt::format("{}: wheelset.model = {}: expected 1 (rigid), 2 (umbrella modes), "
                     "3 (bending modes) or 4 (both)",
-                    t->where("model"), m));
+                    t.where("model"), m));
   w.model = static_cast<int>(m);
-  if (t->has("modes")) {
-    for (double k : t->numbers("modes", "an array of 1-based mode numbers")) {
+  t.allow("modes");
+  if (t.has("modes")) {
+    for (double k : t.numbers("modes", "an array of 1-based mode numbers")) {
       if (k != std::floor(k) || k < 1.0)
         throw InputError(
-            fmt::format("{}: wheelset.modes: {} is not a mode number >= 1", t->where("modes"), k));
+            fmt::format("{}: wheelset.modes: {} is not a mode number >= 1", t.where("modes"), k));
       w.modes.push_back(static_cast<int>(k));
     }
   }
-  if (t->has("modal_file")) w.modal_file = resolve(base, t->string("modal_file"));
-  if (t->has("geometry")) w.geometry = resolve(base, t->string("geometry"));
-  if (t->has("damping_ratio")) {
-    const double z = t->number("damping_ratio");
+  t.allow("modal_file");
+  if (t.has("modal_file")) w.modal_file = t.data_file("modal_file", base, "modal file");
+  t.allow("geometry");
+  t.allow("fe");
+  if (t.has("geometry") && t.has("fe") && !t.raw().get("fe")->is_table())
+    throw InputError(fmt::format("{}: wheelset.fe must be a table (the wheelset FE description)",
+                                 t.where("fe")));
+  if (t.has("geometry"))
+    w.geometry = expand_preset(file, t, "geometry", base, "wheelset file",
+                               "a wheelset FE file path (cases/wheelsets/*.toml)");
+  if (t.has("fe"))
+    w.fe = read_wheelset_tables(t.table("fe"),
+                                w.geometry.empty() ? "wheelset" : w.geometry.stem().string());
+  t.allow("damping_ratio");
+  if (t.has("damping_ratio")) {
+    const double z = t.number("damping_ratio");
     if (!(z >= 0.0 && z < 1.0))
       throw InputError(fmt::format("{}: wheelset.damping_ratio must be in [0, 1), got {}",
-                                   t->where("damping_ratio"), z));
+                                   t.where("damping_ratio"), z));
     w.damping_ratio = z;
   }
-  w.fmax = non_negative_or(*t, "fmax", 0.0, "Hz");
+  w.fmax = non_negative_or(t, "fmax", 0.0, "Hz");
   const bool flexible = w.model != 1 || !w.modes.empty();
-  if (flexible && w.modal_file.empty() && w.geometry.empty())
+  if (flexible && w.modal_file.empty() && !w.fe)
     throw InputError(
         fmt::format("{}: wheelset.model = {} is flexible: give wheelset.modal_file "
-                    "(modal JSON) or wheelset.geometry (wheelset FE file)",
-                    t->where(), w.model));
-  if (!w.modal_file.empty() && !w.geometry.empty())
+                    "(modal JSON) or wheelset.geometry (wheelset FE file; or its tables inline "
+                    "as [wheelset.fe])",
+                    t.where(), w.model));
+  if (!w.modal_file.empty() && w.fe)
     throw InputError(fmt::format(
-        "{}: give either wheelset.modal_file or wheelset.geometry, not both", t->where()));
+        "{}: give either wheelset.modal_file or wheelset.geometry ([wheelset.fe]), not both",
+        t.where()));
   if (!w.modal_file.empty()) w.modal = read_modal_file(w.modal_file);
-  if (!w.geometry.empty() && !fs::exists(w.geometry))
-    throw InputError(fmt::format("{}: wheelset.geometry: no such file {}", t->where("geometry"),
-                                 w.geometry.string()));
 }
 
 }  // namespace
@@ -292,13 +322,14 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
   if (t_end) all.push_back(fmt::format("run.t_end={:.17g}", *t_end));
   file.apply_overrides(all);
   const fs::path base = path.parent_path();
+  const InputFile self = file.record_input("case", path);
   RunCase c;
   c.file = path;
   CaseTable root = file.root();
   c.vehicle = read_case_vehicle(file, base);
-  read_track(root, base, c.track);
-  read_contact(root, base, c.vehicle, c.contact);
-  read_wheelset(root, base, c.wheelset);
+  read_track(file, base, c.track);
+  read_contact(file, base, c.vehicle, c.contact);
+  read_wheelset(file, base, c.wheelset);
   c.irregularity = std::shared_ptr<model::IrregularitySum>(read_case_irregularities(root, base));
 
   const CaseTable run = root.table("run");
@@ -312,15 +343,18 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
   // Default start: the rear wheelset 5 m (8 sleeper bays) past the end zone.
   c.run.x_start = run.number_or("x_start", c.track.end_zone + vehicle_half_length(c.vehicle) + 5.0);
 
-  if (const auto s = root.optional_table("solver")) {
+  {
+    const auto s = std::optional<CaseTable>(file.ensure_table("solver"));
     c.solver.name = s->string_or("name", c.solver.name);
     if (!is_solver_name(c.solver.name))
       throw InputError(
           fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
                       s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
     const bool fixed = is_fixed_step_solver(c.solver.name);
-    if (s->has("rtol") || !fixed) c.solver.rtol = positive(*s, "rtol", "relative tolerance");
-    if (s->has("atol") || !fixed) c.solver.atol = positive(*s, "atol", "absolute tolerance");
+    s->number_or("rtol", c.solver.rtol);
+    s->number_or("atol", c.solver.atol);
+    c.solver.rtol = positive(*s, "rtol", "relative tolerance");
+    c.solver.atol = positive(*s, "atol", "absolute tolerance");
     if (fixed) {
       if (!s->has("step"))
         throw InputError(fmt::format(
@@ -343,7 +377,7 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     c.solver.atol_velocity =
         non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
     c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
-    const double order = s->number_or("max_order", 5.0);
+    const double order = s->integer_or("max_order", 5);
     if (order != std::floor(order) || order < 1.0 || order > 5.0)
       throw InputError(fmt::format("{}: solver.max_order must be an integer 1..5, got {}",
                                    s->where("max_order"), order));
@@ -371,7 +405,19 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
         c.vehicle.tape_circle_semi_spacing, c.vehicle.wheel_radius));
   if (c.wheelset.modal) check_modal_interface(c, *c.wheelset.modal, c.wheelset.modal_file.string());
   check_geometry(c, run);
-  c.resolved_toml = file.resolved_text();
+
+  std::string set_list;
+  for (const auto& a : all) set_list += " --set " + a;
+  const std::string header = fmt::format(
+      "railflex {}: resolved run case (docs/run.md, \"Resolved case\")\n"
+      "from {}\n  (sha256 {})\noverrides:{}\n"
+      "Self-contained: presets are expanded inline (the file each came from is named above its\n"
+      "table), applied defaults are written out (# default), data files are named by absolute\n"
+      "path with their sha256, which is checked when this file is run.",
+      RAILFLEX_IO_VERSION, self.path.string(), self.sha256, set_list.empty() ? " none" : set_list);
+  c.resolved_toml = file.resolved_text(
+      header, {"vehicle", "track", "contact", "wheelset", "irregularity", "run", "solver"});
+  c.inputs = file.inputs();
   return c;
 }
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "io/input_file.hpp"
+#include "io/wheelset_file.hpp"
 #include "model/contact/creep_laws.hpp"
 #include "model/contact/geometry_track.hpp"
 #include "model/contact/hertz.hpp"
@@ -35,8 +37,9 @@ struct TrackSettings {
 struct WheelsetSettings {
   int model = 1;           // 1 rigid, 2 umbrella, 3 bending, 4 both (paper §2.2)
   std::vector<int> modes;  // explicit 1-based mode numbers (overrides `model`), may be empty
-  std::filesystem::path modal_file;     // modal JSON (railflex modes / imported), or empty
-  std::filesystem::path geometry;       // wheelset FE file (built-in FE), or empty
+  std::filesystem::path modal_file;     // modal JSON (railflex modes / imported), absolute, or empty
+  std::filesystem::path geometry;       // the wheelset FE file [wheelset.fe] came from, or empty
+  std::optional<WheelsetCase> fe;       // [wheelset.fe]: the built-in FE description, or none
   std::optional<double> damping_ratio;  // overrides every mode's damping ratio
   double fmax = 0.0;                    // Hz, modes above are dropped (0: keep all)
   // Loaded when modal_file is given (and checked against the vehicle and contact geometry).
@@ -89,7 +92,10 @@ struct RunCase {
   std::shared_ptr<model::IrregularitySum> irregularity;  // sum of [irregularity.*] (may be empty)
   RunSettings run;
   SolverSettings solver;
-  std::string resolved_toml;  // the case file with every override and the vehicle preset applied
+  // The self-contained case: every override, preset and default applied (docs/run.md,
+  // "Resolved case"); loading it gives this RunCase again.
+  std::string resolved_toml;
+  std::vector<InputFile> inputs;  // the case file, presets and data files, with their sha256
 };
 
 // Loads and checks a case; `overrides` are --set "key=value"; t_end (if given) replaces

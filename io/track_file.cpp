@@ -40,57 +40,62 @@ struct Reader {
   }
 };
 
-// A section value: the track file's [rail] table overrides the section file.
-double section_value(const CaseTable& rail, const CaseTable& section, std::string_view key,
-                     std::string_view what, bool allow_zero) {
-  if (rail.has(key) && section.has(key)) section.number(key);  // overridden: still read
-  const CaseTable& t = rail.has(key) ? rail : section;
-  const double v = t.number(key, what);
+double section_value(const CaseTable& rail, std::string_view key, std::string_view what,
+                     bool allow_zero) {
+  const double v = rail.number(key, what);
   if (!(allow_zero ? v >= 0.0 : v > 0.0))
-    throw InputError(fmt::format("{}: key '{}' = {} must be {} {}", t.where(key), t.full_key(key),
-                                 v, what, allow_zero ? ">= 0" : "> 0"));
+    throw InputError(fmt::format("{}: key '{}' = {} must be {} {}", rail.where(key),
+                                 rail.full_key(key), v, what, allow_zero ? ">= 0" : "> 0"));
   return v;
 }
 
-model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
-  CaseTable root = file.root();
-  model::TrackParams p;
-  p.name = root.string_or("name", file.path().stem().string());
+}  // namespace
 
-  const CaseTable rail = root.table("rail");
+void expand_rail_section(CaseFile& file, std::string_view table_key,
+                         const std::filesystem::path& section_base) {
+  const std::string rail_key = table_key.empty() ? "rail" : std::string(table_key) + ".rail";
+  const CaseTable rail = file.ensure_table(rail_key);
+  if (!rail.has("section")) return;
   const std::string section_rel =
       rail.string("section", "a rail section file, e.g. \"rails/chn60.toml\"");
-  const std::filesystem::path section_path = base_dir / section_rel;
+  const std::filesystem::path section_path = section_base / section_rel;
   if (!std::filesystem::exists(section_path))
-    throw InputError(fmt::format("{}: key 'rail.section': rail section file '{}' not found",
-                                 rail.where("section"), section_path.string()));
+    throw InputError(fmt::format("{}: key '{}': rail section file '{}' not found",
+                                 rail.where("section"), rail.full_key("section"),
+                                 section_path.string()));
   CaseFile sf = CaseFile::load(section_path);
-  const CaseTable sec = sf.root();
+  const InputFile& in = file.record_input("rail section", section_path);
+  file.erase(rail_key + ".section");
+  file.merge(rail_key, std::move(sf), "",
+             fmt::format("{}: section keys the track does not set are from\n  {}\n  (sha256 {})",
+                         rail_key, in.path.string(), in.sha256));
+}
+
+model::TrackParams read_track_tables(const CaseTable& root, std::string_view default_name) {
+  model::TrackParams p;
+  p.name = root.string_or("name", default_name);
+
+  const CaseTable rail = root.table("rail");
   model::RailSection& r = p.rail;
-  r.name = rail.has("name") ? rail.string("name") : sec.string("name", "the section name");
-  r.youngs_modulus = section_value(rail, sec, "youngs_modulus", "a Young's modulus in Pa", false);
-  r.poisson_ratio = section_value(rail, sec, "poisson_ratio", "a Poisson ratio", false);
-  if (r.poisson_ratio >= 0.5) {
-    const CaseTable& t = rail.has("poisson_ratio") ? rail : sec;
+  r.name = rail.string("name", "the rail section name (rail.section names the section file)");
+  r.youngs_modulus = section_value(rail, "youngs_modulus", "a Young's modulus in Pa", false);
+  r.poisson_ratio = section_value(rail, "poisson_ratio", "a Poisson ratio", false);
+  if (r.poisson_ratio >= 0.5)
     throw InputError(fmt::format("{}: key '{}' = {} must be a Poisson ratio < 0.5",
-                                 t.where("poisson_ratio"), t.full_key("poisson_ratio"),
+                                 rail.where("poisson_ratio"), rail.full_key("poisson_ratio"),
                                  r.poisson_ratio));
-  }
-  r.mass_per_length =
-      section_value(rail, sec, "mass_per_length", "a mass per length in kg/m", false);
-  r.area = section_value(rail, sec, "area", "an area in m^2", false);
-  r.i_vertical = section_value(rail, sec, "i_vertical", "a second moment of area in m^4", false);
-  r.i_lateral = section_value(rail, sec, "i_lateral", "a second moment of area in m^4", false);
-  r.torsion_constant =
-      section_value(rail, sec, "torsion_constant", "a torsion constant in m^4", false);
-  r.polar_moment = section_value(rail, sec, "polar_moment", "a polar moment of area in m^4", false);
+  r.mass_per_length = section_value(rail, "mass_per_length", "a mass per length in kg/m", false);
+  r.area = section_value(rail, "area", "an area in m^2", false);
+  r.i_vertical = section_value(rail, "i_vertical", "a second moment of area in m^4", false);
+  r.i_lateral = section_value(rail, "i_lateral", "a second moment of area in m^4", false);
+  r.torsion_constant = section_value(rail, "torsion_constant", "a torsion constant in m^4", false);
+  r.polar_moment = section_value(rail, "polar_moment", "a polar moment of area in m^4", false);
   r.shear_coefficient_vertical =
-      section_value(rail, sec, "shear_coefficient_vertical", "a shear coefficient", false);
+      section_value(rail, "shear_coefficient_vertical", "a shear coefficient", false);
   r.shear_coefficient_lateral =
-      section_value(rail, sec, "shear_coefficient_lateral", "a shear coefficient", false);
-  r.centroid_height = section_value(rail, sec, "centroid_height", "a height in m", true);
-  r.height = section_value(rail, sec, "height", "a rail height in m", true);
-  sf.check_all_used();
+      section_value(rail, "shear_coefficient_lateral", "a shear coefficient", false);
+  r.centroid_height = section_value(rail, "centroid_height", "a height in m", true);
+  r.height = section_value(rail, "height", "a rail height in m", true);
 
   const Reader rr{rail};
   p.rail_half_spacing = rr.positive("half_spacing", "a lateral distance in m");
@@ -100,9 +105,9 @@ model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
     p.rail_beam = model::TrackParams::Beam::kEulerBernoulli;
   else if (beam != "timoshenko")
     throw InputError(
-        fmt::format("{}: rail.beam = \"{}\": expected \"timoshenko\" or "
+        fmt::format("{}: {} = \"{}\": expected \"timoshenko\" or "
                     "\"euler-bernoulli\"",
-                    rail.where("beam"), beam));
+                    rail.where("beam"), rail.full_key("beam"), beam));
   p.rail_loss_frequency = rail.number_or("loss_frequency", 1000.0);
 
   const Reader sl{root.table("sleeper")};
@@ -121,22 +126,24 @@ model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
     const double le = rr.positive("element_length", "an element length in m");
     if (le > p.sleeper_spacing * (1.0 + 1e-12))
       throw InputError(
-          fmt::format("{}: key 'rail.element_length' = {} m is longer than a sleeper bay "
+          fmt::format("{}: key '{}' = {} m is longer than a sleeper bay "
                       "(sleeper.spacing = {} m)",
-                      rail.where("element_length"), le, p.sleeper_spacing));
+                      rail.where("element_length"), rail.full_key("element_length"), le,
+                      p.sleeper_spacing));
     const double n = std::round(p.sleeper_spacing / le);
     if (std::abs(n * le - p.sleeper_spacing) > 1e-9 * p.sleeper_spacing)
       throw InputError(
-          fmt::format("{}: key 'rail.element_length' = {} m must divide the sleeper spacing {} m "
+          fmt::format("{}: key '{}' = {} m must divide the sleeper spacing {} m "
                       "into whole elements",
-                      rail.where("element_length"), le, p.sleeper_spacing));
+                      rail.where("element_length"), rail.full_key("element_length"), le,
+                      p.sleeper_spacing));
     p.elements_per_bay = static_cast<int>(n);
   } else if (has_count) {
     p.elements_per_bay = rr.count("elements_per_bay", 1, "a number of elements per bay");
   } else {
-    p.elements_per_bay = 3;  // issue default: 3 elements per sleeper bay
-    rail.number_or("elements_per_bay", 3.0);
-    rail.number_or("element_length", 0.0);
+    // Issue default: 3 elements per sleeper bay.
+    p.elements_per_bay = static_cast<int>(rail.integer_or("elements_per_bay", 3));
+    rail.allow("element_length");
   }
 
   const Reader pad{root.table("pad")};
@@ -160,12 +167,20 @@ model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
   p.ends.length = ends.non_negative("damping_zone_length", "a length in m");
   p.ends.max_damping = ends.non_negative("max_damping", "a damping per rail length in N s/m^2");
 
-  file.check_all_used();
   try {
     model::validate(p);
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", file.path().string(), e.what()));
+    throw InputError(fmt::format("{}: {}", root.where(), e.what()));
   }
+  return p;
+}
+
+namespace {
+
+model::TrackParams read(CaseFile& file, const std::filesystem::path& base_dir) {
+  expand_rail_section(file, "", base_dir);
+  model::TrackParams p = read_track_tables(file.root(), file.path().stem().string());
+  file.check_all_used();
   return p;
 }
 

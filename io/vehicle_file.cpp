@@ -118,42 +118,6 @@ model::VehicleParams load_vehicle_file(const std::filesystem::path& path,
   return p;
 }
 
-namespace {
-
-void collect(const toml::table& t, const std::string& prefix, const toml::table* in_case,
-             std::vector<std::string>& out) {
-  for (const auto& [k, node] : t) {
-    const std::string key = prefix + "." + std::string(k.str());
-    const toml::node* mine = in_case ? in_case->get(k.str()) : nullptr;
-    if (const auto* sub = node.as_table()) {
-      collect(*sub, key, mine ? mine->as_table() : nullptr, out);
-      continue;
-    }
-    if (mine) continue;  // the case sets it
-    std::string text;
-    if (auto d = node.value_exact<double>())
-      text = fmt::format("{}", *d);
-    else if (auto i = node.value_exact<int64_t>())
-      text = fmt::format("{}", *i);
-    else if (auto b = node.value_exact<bool>())
-      text = *b ? "true" : "false";
-    else if (auto s = node.value_exact<std::string>()) {
-      std::string esc;
-      esc.reserve(s->size() + 2);
-      for (char c : *s) {
-        if (c == '"' || c == '\\') esc.push_back('\\');
-        esc.push_back(c);
-      }
-      text = fmt::format("\"{}\"", esc);
-    } else {
-      throw InputError(fmt::format("vehicle preset: key '{}' has an unsupported type", key));
-    }
-    out.push_back(key + "=" + text);
-  }
-}
-
-}  // namespace
-
 model::VehicleParams read_case_vehicle(CaseFile& case_file, const std::filesystem::path& base_dir) {
   CaseTable vt = case_file.root().table("vehicle");
   if (vt.has("preset")) {
@@ -164,11 +128,14 @@ model::VehicleParams read_case_vehicle(CaseFile& case_file, const std::filesyste
       throw InputError(
           fmt::format("{}: vehicle preset '{}' not found", vt.where("preset"), path.string()));
     CaseFile preset = CaseFile::load(path);
-    const toml::table* pv = preset.table().get_as<toml::table>("vehicle");
-    if (!pv) throw InputError(fmt::format("{}: no [vehicle] table", path.string()));
-    std::vector<std::string> fill;
-    collect(*pv, "vehicle", case_file.table().get_as<toml::table>("vehicle"), fill);
-    case_file.apply_overrides(fill);
+    if (!preset.table().get_as<toml::table>("vehicle"))
+      throw InputError(fmt::format("{}: no [vehicle] table", path.string()));
+    const InputFile& in = case_file.record_input("vehicle preset", path);
+    case_file.erase("vehicle.preset");
+    case_file.merge("vehicle", std::move(preset), "vehicle",
+                    fmt::format("vehicle: keys the case does not set are from preset\n  {}\n  "
+                                "(sha256 {})",
+                                in.path.string(), in.sha256));
     vt = case_file.root().table("vehicle");
   }
   return read_vehicle(vt);

@@ -21,9 +21,11 @@ model::VehicleParams load_vehicle_file(const std::filesystem::path& path,
                                        const std::vector<std::string>& overrides = {});
 
 // Reads the [vehicle] table of a case. With `preset = "path"` in it (relative to base_dir), every
-// key of the preset's [vehicle] table that the case does not set is first copied into the case,
-// so the case's own keys and `--set vehicle.<key>=...` override the preset, the unknown-key check
-// of the case covers the vehicle, and the resolved case holds the complete vehicle.
+// key of the preset's [vehicle] table that the case does not set is first moved into the case
+// (CaseFile::merge, keeping the preset's file and line for messages) and `vehicle.preset` is
+// removed, so the case's own keys and `--set vehicle.<key>=...` override the preset, the
+// unknown-key check of the case covers the vehicle, and the resolved case holds the complete
+// vehicle (the preset's path and sha256 as a comment; CaseFile::inputs() lists it).
 model::VehicleParams read_case_vehicle(CaseFile& case_file, const std::filesystem::path& base_dir);
 
 }  // namespace railflex::io

@@ -12,11 +12,12 @@ namespace {
 
 namespace mw = model::wheelset;
 
-WheelsetCase read(CaseFile& file) {
+}  // namespace
+
+WheelsetCase read_wheelset_tables(const CaseTable& root, std::string_view default_name) {
   WheelsetCase c;
-  c.path = file.path();
-  CaseTable root = file.root();
-  c.name = root.string_or("name", file.path().stem().string());
+  c.path = root.file();
+  c.name = root.string_or("name", default_name);
 
   if (auto m = root.optional_table("material")) {
     c.material.youngs_modulus = m->number_or("youngs_modulus", c.material.youngs_modulus);
@@ -71,8 +72,8 @@ WheelsetCase read(CaseFile& file) {
   auto& o = c.options;
   if (auto m = root.optional_table("mesh")) {
     o.mesh.element_size = m->number_or("element_size", o.mesh.element_size);
-    o.mesh.min_web_layers = static_cast<int>(m->number_or("min_web_layers", o.mesh.min_web_layers));
-    o.mesh.refine = static_cast<int>(m->number_or("refine", o.mesh.refine));
+    o.mesh.min_web_layers = static_cast<int>(m->integer_or("min_web_layers", o.mesh.min_web_layers));
+    o.mesh.refine = static_cast<int>(m->integer_or("refine", o.mesh.refine));
   }
   if (auto m = root.optional_table("modes")) {
     o.damping_ratio = m->number_or("damping_ratio", o.damping_ratio);
@@ -87,12 +88,20 @@ WheelsetCase read(CaseFile& file) {
       }
     }
   }
-  file.check_all_used();
   try {
     g.validate();
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", file.path().string(), e.what()));
+    throw InputError(fmt::format("{}: {}", root.where(), e.what()));
   }
+  return c;
+}
+
+namespace {
+
+WheelsetCase read(CaseFile& file) {
+  WheelsetCase c = read_wheelset_tables(file.root(), file.path().stem().string());
+  file.check_all_used();
+  c.path = file.path();
   return c;
 }
 

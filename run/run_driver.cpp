@@ -107,6 +107,26 @@ nlohmann::json case_json(const std::string& toml_text) {
   }
 }
 
+nlohmann::json model_json(const std::vector<ModelFigure>& figures) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& f : figures) {
+    nlohmann::json* at = &m;
+    std::size_t start = 0;
+    for (std::size_t dot; (dot = f.name.find('.', start)) != std::string::npos; start = dot + 1)
+      at = &(*at)[f.name.substr(start, dot - start)];
+    (*at)[f.name.substr(start)] =
+        f.integer ? nlohmann::json(static_cast<long long>(f.value)) : num(f.value);
+  }
+  return m;
+}
+
+nlohmann::json inputs_json(const std::vector<io::InputFile>& inputs) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& in : inputs)
+    a.push_back({{"role", in.role}, {"path", in.path.string()}, {"sha256", in.sha256}});
+  return a;
+}
+
 nlohmann::json versions_json() {
   nlohmann::json v = nlohmann::json::object();
   for (const auto& [name, version] : io::library_versions()) v[name] = version;
@@ -272,6 +292,14 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   summary["samples"] = rep.samples;
   summary["solver"] = {{"name", rep.solver_name}, {"statistics", stats_json(rep.stats)}};
   summary["versions"] = versions_json();
+  if (o.model_figures) {
+    try {
+      summary["model"] = model_json(o.model_figures());
+    } catch (const std::exception& e) {
+      summary["model"] = {{"error", e.what()}};
+    }
+  }
+  summary["inputs"] = inputs_json(o.inputs);
 
   if (!rep.ok) {
     out.flush();

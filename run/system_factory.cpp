@@ -10,7 +10,6 @@
 
 #ifdef RAILFLEX_HAVE_COUPLED_SYSTEM
 #include "io/profile_files.hpp"
-#include "io/wheelset_file.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "model/wheelset/modes.hpp"
 #endif
@@ -39,13 +38,16 @@ model::SystemConfig system_config(const io::RunCase& c) {
     if (c.wheelset.modal) {
       w.modal = *c.wheelset.modal;
     } else {
-      // Built-in axisymmetric FE of the wheelset file (docs/flexible-wheelset.md).
-      const auto ws = io::load_wheelset_case(c.wheelset.geometry);
+      // Built-in axisymmetric FE of [wheelset.fe] (docs/flexible-wheelset.md).
+      const auto& ws = *c.wheelset.fe;
       auto options = ws.options;
       if (c.wheelset.fmax > 0.0) options.fmax_hz = c.wheelset.fmax;
       if (c.wheelset.damping_ratio) options.damping_ratio = *c.wheelset.damping_ratio;
       w.modal = model::wheelset::compute_wheelset_modes(ws.geometry, ws.material, options).data;
-      io::check_modal_interface(c, *w.modal, c.wheelset.geometry.string());
+      io::check_modal_interface(c, *w.modal,
+                                c.wheelset.geometry.empty()
+                                    ? std::string("[wheelset.fe]")
+                                    : "[wheelset.fe] from " + c.wheelset.geometry.string());
     }
   }
 
@@ -83,6 +85,32 @@ std::size_t positions_of(const model::DaeSystem& system) {
 }
 }  // namespace
 
+std::vector<ModelFigure> model_figures(const model::DaeSystem& system) {
+  if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
+    return model_figures(w->inner());
+  const auto* v = dynamic_cast<const model::VehicleTrackSystem*>(&system);
+  if (!v) return {};
+  std::vector<ModelFigure> f;
+  auto count = [&](std::string name, double value) { f.push_back({std::move(name), value, true}); };
+  count("unknowns", static_cast<double>(v->size()));
+  count("q", v->num_q());
+  count("vehicle_dofs", v->num_vehicle_dofs());
+  count("modes_per_wheelset", v->num_modes_per_wheelset());
+  count("track_dofs", v->num_q() - v->track_offset());
+  count("contact.wheels", v->num_contacts());
+  count("contact.points_per_wheel", v->points_per_wheel());
+  static const char* wheels[] = {"w1l", "w1r", "w2l", "w2r", "w3l", "w3r", "w4l", "w4r"};
+  for (int w = 0; w < v->num_contacts() && w < 8; ++w)
+    count(std::string("contact.active_points_at_end.") + wheels[w], v->active_points(w));
+  count("contact.dropped_loaded_contacts", static_cast<double>(v->dropped_loaded_contacts()));
+  count("contact.candidate_searches", static_cast<double>(v->candidate_searches()));
+  count("contact.fold_jumps", static_cast<double>(v->fold_jumps()));
+  count("contact.window_moves", v->window_moves());
+  count("static_equilibrium.newton_iterations", v->static_iterations());
+  f.push_back({"static_equilibrium.residual_norm", v->static_residual(), false});
+  return f;
+}
+
 std::vector<std::string> channel_units(const model::DaeSystem& system) {
   if (const auto* w = dynamic_cast<const solvers::SemiExplicitSystem*>(&system))
     return channel_units(w->inner());
@@ -101,6 +129,8 @@ std::unique_ptr<model::DaeSystem> make_system(const io::RunCase&) {
 }
 
 std::vector<std::string> channel_units(const model::DaeSystem&) { return {}; }
+
+std::vector<ModelFigure> model_figures(const model::DaeSystem&) { return {}; }
 
 SystemMaker system_maker(const io::RunCase& c) {
   make_system(c);  // throws the message above

@@ -8,6 +8,7 @@
 
 #include "io/run_case.hpp"
 #include "model/dae/dae_system.hpp"
+#include "run/run_driver.hpp"
 #if __has_include("model/system/system_config.hpp")
 #include "model/system/system_config.hpp"
 #define RAILFLEX_HAVE_COUPLED_SYSTEM 1
@@ -43,6 +44,10 @@ SystemMaker system_maker(const io::RunCase& run_case);
 
 // Units of the system's channels (VehicleTrackSystem::output_units()), or empty.
 std::vector<std::string> channel_units(const model::DaeSystem& system);
+
+// Sizes and contact/static-solve counters of the coupled system (through a SemiExplicitSystem
+// wrapper), for summary.json "model" (docs/run.md lists the names); empty for other systems.
+std::vector<ModelFigure> model_figures(const model::DaeSystem& system);
 
 // Integrator options from the case's [solver] table.
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& solver);
