@@ -467,8 +467,10 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
     }
     toml::node& v = *parsed.get("v");
     const KeyPart& leaf = parts.back();
+    // Values are copied, which drops the source position of the parsed "v = ..." text: where()
+    // then names the --set option.
     if (leaf.index.empty()) {
-      v.visit([&](auto&& x) { t->insert_or_assign(leaf.name, std::move(x)); });
+      v.visit([&](const auto& x) { t->insert_or_assign(leaf.name, x); });
     } else {
       KeyPart array_part = leaf;
       const std::size_t k = array_part.index.back();
@@ -480,7 +482,7 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
         throw InputError(fmt::format("{}: '{}' is not an array, it cannot be indexed", what,
                                      key.substr(0, key.rfind('['))));
       follow_index(n, leaf, what);  // range check with the full message
-      v.visit([&](auto&& x) { arr->replace(arr->begin() + static_cast<std::ptrdiff_t>(k), std::move(x)); });
+      v.visit([&](const auto& x) { arr->replace(arr->begin() + static_cast<std::ptrdiff_t>(k), x); });
     }
     origin_[key] = {what, "--set"};
     if (!leaf.index.empty()) origin_.emplace(key.substr(0, key.rfind('[')), Origin{what, "--set"});

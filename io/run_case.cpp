@@ -62,19 +62,18 @@ double non_negative_or(const CaseTable& t, const char* key, double fallback, con
   return v;
 }
 
-// Loads a preset file named by `key` of table `t` (relative to base) and merges it into the
-// table (the case's keys win); the reference is removed and the file named above the table.
+// Loads the preset file named by `key` of table `t` (relative to base), removes the reference and
+// merges the file into the table `into` (the case's keys win), naming it above the table.
 fs::path expand_preset(CaseFile& file, const CaseTable& t, std::string_view key,
-                       const fs::path& base, const std::string& role, std::string_view expected) {
+                       const std::string& into, const fs::path& base, const std::string& role,
+                       std::string_view expected) {
   const fs::path path = resolve(base, t.string(key, expected));
   if (!fs::exists(path))
     throw InputError(fmt::format("{}: {}: {} '{}' not found", t.where(key), t.full_key(key), role,
                                  path.string()));
   CaseFile preset = CaseFile::load(path);
   const InputFile& in = file.record_input(role, path);
-  const std::string table_key = t.full_key("");
   file.erase(t.full_key(key));
-  const std::string into = table_key.substr(0, table_key.size() - 1);  // "track." -> "track"
   file.merge(into, std::move(preset), "",
              fmt::format("{}: keys the case does not set are from {}\n  {}\n  (sha256 {})", into,
                          role, in.path.string(), in.sha256));
@@ -96,7 +95,7 @@ void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
   tr.kind = TrackKind::kFiniteElement;
   fs::path section_base = base;
   if (t.has("preset")) {
-    tr.preset = expand_preset(file, t, "preset", base, "track preset",
+    tr.preset = expand_preset(file, t, "preset", "track", base, "track preset",
                               "a track file path (cases/tracks/*.toml)");
     section_base = tr.preset.parent_path();  // rail.section is relative to the track file
   } else if (!t.has("rail")) {
@@ -212,7 +211,7 @@ void read_wheelset(CaseFile& file, const fs::path& base, WheelsetSettings& w) {
     throw InputError(fmt::format("{}: wheelset.fe must be a table (the wheelset FE description)",
                                  t.where("fe")));
   if (t.has("geometry"))
-    w.geometry = expand_preset(file, t, "geometry", base, "wheelset file",
+    w.geometry = expand_preset(file, t, "geometry", "wheelset.fe", base, "wheelset file",
                                "a wheelset FE file path (cases/wheelsets/*.toml)");
   if (t.has("fe"))
     w.fe = read_wheelset_tables(t.table("fe"),

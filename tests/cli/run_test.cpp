@@ -7,6 +7,9 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "io/case_file.hpp"
 #include "support/cli_runner.hpp"
 
 using Catch::Matchers::Contains;
@@ -81,6 +84,148 @@ TEST_CASE("railflex run --solver: any integrator runs a case; a bad name exits 2
   ss << in.rdbuf();
   CHECK_THAT(ss.str(), Contains("\"zhai\""));
   CHECK(fs::exists(out / "timeseries.csv"));
+}
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The resolved case of a run directory, parsed.
+railflex::io::CaseFile resolved(const fs::path& dir) {
+  return railflex::io::CaseFile::load(dir / "case.resolved.toml");
+}
+
+}  // namespace
+
+TEST_CASE("railflex run: the resolved case alone reruns bit-identically and resolves to itself",
+          "[cli][run][resolved]") {
+  // Rigid rails, a few ms: the paper-like example plus a measured irregularity (a copy the test
+  // can edit) and a wheel profile file, so that every kind of file reference is exercised.
+  const fs::path dir = scratch_dir() / "resolved";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "fresh");
+  const fs::path csv = dir / "site.csv";
+  fs::copy_file(fs::path(RAILFLEX_SOURCE_DIR) / "cases/irregularities/example-measured.csv", csv);
+  const std::string rigid =
+      std::string(RAILFLEX_SOURCE_DIR) + "/cases/examples/rigid-irr1-300-model4.toml";
+  const std::string args =
+      " --quiet --set wheelset.model=1 --t-end 0.005 --set run.transient=0"
+      " --set irregularity.site.type=\"measured\" --set irregularity.site.file=\"" +
+      csv.string() +
+      "\""
+      " --set contact.wheel_profile=\"../profiles/MBench_S1002_v3.prw\"";
+  Run r = run("run " + rigid + " --out " + (dir / "a").string() + args);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+
+  // Self-contained: no preset reference is left, data files are absolute and hashed.
+  auto first = resolved(dir / "a");
+  const toml::table& t = first.table();
+  CHECK_FALSE(t.at_path("vehicle.preset"));
+  CHECK_FALSE(t.at_path("contact.geometry"));
+  CHECK_FALSE(t.at_path("wheelset.geometry"));
+  CHECK(t.at_path("vehicle.carbody.mass").value<double>() == 43862.5);  // from the preset file
+  CHECK(t.at_path("contact.gauge").value<double>() == 1.435);           // from the geometry file
+  CHECK(t.at_path("wheelset.fe.axle.segments[0].radius").value<double>() == 0.095);
+  CHECK(t.at_path("run.x_start").value<double>() == 15.0);  // an applied default, written out
+  const auto profile = t.at_path("contact.wheel_profile").value<std::string>();
+  REQUIRE(profile);
+  CHECK(fs::path(*profile).is_absolute());
+  CHECK(t.at_path("contact.wheel_profile_sha256").value<std::string>()->size() == 64);
+  CHECK(t.at_path("irregularity.site.file_sha256").value<std::string>()->size() == 64);
+
+  // Only case.resolved.toml, in a directory with nothing beside it.
+  fs::copy_file(dir / "a/case.resolved.toml", dir / "fresh/case.toml");
+  r = run("run " + (dir / "fresh/case.toml").string() + " --quiet --out " + (dir / "b").string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Determinism: same parameters, same build -> the same bytes.
+  const std::string ts = slurp(dir / "a/timeseries.csv");
+  CHECK(ts.size() > 1000);
+  CHECK(ts == slurp(dir / "b/timeseries.csv"));
+  // Idempotence: the resolved case of the resolved case is the same case (as TOML; the comments
+  // naming the source file differ).
+  CHECK(resolved(dir / "b").table() == t);
+
+  // The data changed since: the hash check refuses to run (exit 2, nothing simulated).
+  std::ofstream(csv, std::ios::app) << "# edited\n";
+  r = run("run " + (dir / "fresh/case.toml").string() + " --quiet --out " + (dir / "c").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("irregularity.site.file_sha256") && Contains("changed since"));
+  CHECK_FALSE(fs::exists(dir / "c/timeseries.csv"));
+}
+
+TEST_CASE("railflex run: summary.json reports the model's sizes and contact counters",
+          "[cli][run][resolved]") {
+  const fs::path out = scratch_dir() / "model_figures";
+  fs::remove_all(out);
+  const Run r = run("run " + std::string(RAILFLEX_SOURCE_DIR) +
+                    "/cases/examples/rigid-irr1-300-model4.toml --quiet --out " + out.string() +
+                    " --set wheelset.model=1 --t-end 0.005 --set run.transient=0");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+  REQUIRE(s.contains("model"));
+  const auto& m = s["model"];
+  const auto& c = m["contact"];
+  for (const char* k : {"wheels", "points_per_wheel", "dropped_loaded_contacts",
+                        "candidate_searches", "fold_jumps", "window_moves"})
+    CHECK(c.contains(k));
+  // Layout of the unknowns (model/system/vehicle_track_system.hpp): y = [q, v, s] with 4
+  // contact-point parameters per point slot, points_per_wheel slots on each wheel.
+  const long q = m["q"], wheels = c["wheels"], points = c["points_per_wheel"];
+  CHECK(wheels == 8);
+  CHECK(m["unknowns"].get<long>() == 2 * q + 4 * points * wheels);
+  // Rigid rails, Model I: q is the vehicle alone, no modal or track DOFs.
+  CHECK(m["vehicle_dofs"].get<long>() == q);
+  CHECK(m["track_dofs"].get<long>() == 0);
+  CHECK(m["modes_per_wheelset"].get<long>() == 0);
+  for (const auto& [w, n] : c["active_points_at_end"].items()) {
+    INFO(w);
+    CHECK(n.get<long>() >= 1);
+    CHECK(n.get<long>() <= points);
+  }
+  // A tread contact on a straight track gives up no loaded point.
+  CHECK(c["dropped_loaded_contacts"].get<long>() == 0);
+  // The static equilibrium converged: Newton's residual norm is far below the wheel loads
+  // (~7e4 N); 1e-6 N is a loose bound on a converged solve.
+  CHECK(m["static_equilibrium"]["newton_iterations"].get<long>() >= 1);
+  CHECK(m["static_equilibrium"]["residual_norm"].get<double>() < 1e-6);
+  // The inputs the case read, each with its sha256.
+  REQUIRE(s["inputs"].size() >= 4);  // case, vehicle, geometry, wheelset file
+  for (const auto& in : s["inputs"]) CHECK(in["sha256"].get<std::string>().size() == 64);
+}
+
+TEST_CASE("railflex run: --set of a track-preset key shows in the resolved case and changes "
+          "the result",
+          "[cli][run][resolved]") {
+  // FE track from the paper case's preset, shortened (60 sleepers, 2 m end zones) for speed.
+  const std::string base = " --quiet --set track.sleeper.count=60"
+                           " --set track.ends.damping_zone_length=2.0 --t-end 0.003"
+                           " --set run.transient=0";
+  const fs::path a = scratch_dir() / "pad_a", b = scratch_dir() / "pad_b";
+  Run r = run("run " + kCase + " --out " + a.string() + base);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  r = run("run " + kCase + " --out " + b.string() + base + " --set track.pad.kz=1.3e8");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(resolved(a).table().at_path("track.pad.kz").value<double>() == 6.5e7);  // the preset's
+  CHECK(resolved(b).table().at_path("track.pad.kz").value<double>() == 1.3e8);
+  CHECK_THAT(slurp(b / "case.resolved.toml"), Contains("kz = 1.3e+08  # --set"));
+  // A stiffer pad lowers the static rail deflection under the wheel; the sleeper and ballast
+  // springs in series with it are unchanged, so it falls by less than half.
+  const auto za = nlohmann::json::parse(slurp(a / "summary.json"))["channels"]["w1l_rail_z"];
+  const auto zb = nlohmann::json::parse(slurp(b / "summary.json"))["channels"]["w1l_rail_z"];
+  const double da = za["initial"], db = zb["initial"];
+  CHECK(da > 0.0);
+  CHECK(db < da);
+  CHECK(db > 0.5 * da);
 }
 
 TEST_CASE("railflex run: the paper's sleeper case peaks at V/0.6", "[.][slow][cli][run]") {

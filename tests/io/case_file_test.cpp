@@ -40,3 +40,61 @@ TEST_CASE("case file: a missing key names the key and what was expected") {
   CHECK_THROWS_AS(CaseFile::parse("a = = 1", "bad.toml"), InputError);
   CHECK_THROWS_WITH(CaseFile::load("/nonexistent/x.toml"), Contains("file not found"));
 }
+
+TEST_CASE("case file: --set indexes array elements; bad forms are named", "[io][case]") {
+  auto f = CaseFile::parse(
+      "[wheelset]\nmodes = [1, 2, 3]\n[[axle.segments]]\nradius = 0.1\n[[axle.segments]]\n"
+      "radius = 0.2\n",
+      "t.toml");
+  f.apply_overrides({"wheelset.modes[2]=5", "axle.segments[1].radius=0.25"});
+  const auto modes = f.root().table("wheelset").numbers("modes");
+  CHECK(modes == std::vector<double>{1.0, 2.0, 5.0});
+  const auto segs = f.root().table("axle").tables("segments");
+  REQUIRE(segs.size() == 2);
+  CHECK(segs[0].number("radius") == 0.1);
+  CHECK(segs[1].number("radius") == 0.25);  // exact: parsed from the same literal
+  CHECK_THAT(segs[1].where("radius"), Contains("--set 'axle.segments[1].radius=0.25'"));
+  // Bad forms: out of range, not an array, not an index, unbalanced brackets, empty names.
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[3]=1"}),
+                    Contains("index 3 is out of range") && Contains("has 3 elements"));
+  CHECK_THROWS_WITH(f.apply_overrides({"axle.segments[2].radius=1"}),
+                    Contains("index 2 is out of range"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.model[0]=1"}), Contains("no array 'model'"));
+  CHECK_THROWS_WITH(f.apply_overrides({"axle[0].x=1"}), Contains("'axle' is not an array"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[-1]=1"}),
+                    Contains("'[-1]' is not an array index"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[x]=1"}), Contains("'[x]' is not"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[1=1"}), Contains("'[' without ']'"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset..modes=1"}), Contains("empty or invalid name"));
+  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[1]x=1"}), Contains("unexpected 'x'"));
+}
+
+TEST_CASE("case file: merged preset keys keep their file and line; defaults are written out",
+          "[io][case]") {
+  auto f = CaseFile::parse("[track.pad]\nkz = 1.0e8\n", "case.toml");
+  auto preset = CaseFile::parse("name = \"p\"\n[pad]\nkz = 6.5e7\ncz = 7.5e4\n", "preset.toml");
+  f.merge("track", std::move(preset), "", "from preset.toml");
+  auto pad = f.root().table("track").table("pad");
+  CHECK(pad.number("kz") == 1.0e8);  // the case wins
+  CHECK(pad.number("cz") == 7.5e4);  // filled from the preset
+  CHECK(pad.where("cz") == "preset.toml:4");
+  CHECK(pad.where("kz") == "case.toml:2");
+  CHECK(pad.number_or("ky", 2.0e7) == 2.0e7);
+  CHECK_THAT(pad.where("ky"), Contains("default"));
+  CHECK(f.root().table("track").string("name") == "p");
+  const std::string text = f.resolved_text("head", {"track"});
+  CHECK_THAT(text, Contains("# head") && Contains("# from preset.toml\n[track]") &&
+                       Contains("ky = 2e+07  # default"));
+  // The resolved text reads back as the same table.
+  CHECK(CaseFile::parse(text, "resolved.toml").table() == f.table());
+}
+
+TEST_CASE("case file: the resolved text round-trips every value type", "[io][case]") {
+  const auto f = CaseFile::parse(
+      "top = 1\n[a]\ns = \"q\\\"uote\\\\ \\u00e9\"\nx = 0.1\ny = 1e-300\nz = -5.0\ni = 7\n"
+      "b = true\nv = [1.5, 2, 3e8]\nn = [[1, 2], [3]]\n[a.\"odd key\"]\nk = 1\n[[a.list]]\n"
+      "p = 1\n[a.list.sub]\nq = 2\n[[a.list]]\np = 3\n[empty]\n",
+      "t.toml");
+  const auto back = CaseFile::parse(f.resolved_text(), "r.toml");
+  CHECK(back.table() == f.table());
+}
