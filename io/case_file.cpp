@@ -99,10 +99,11 @@ toml::node* follow_index(toml::node* n, const KeyPart& part, std::string_view wh
     if (!arr)
       throw InputError(fmt::format("{}: '{}' is not an array, it cannot be indexed", what, sofar));
     if (k >= arr->size())
-      throw InputError(fmt::format("{}: index {} is out of range: '{}' has {} element{} (0-based "
-                                   "indices 0..{})",
-                                   what, k, sofar, arr->size(), arr->size() == 1 ? "" : "s",
-                                   arr->size() == 0 ? 0 : arr->size() - 1));
+      throw InputError(
+          fmt::format("{}: index {} is out of range: '{}' has {} element{} (0-based "
+                      "indices 0..{})",
+                      what, k, sofar, arr->size(), arr->size() == 1 ? "" : "s",
+                      arr->size() == 0 ? 0 : arr->size() - 1));
     n = arr->get(k);
     sofar += fmt::format("[{}]", k);
   }
@@ -144,11 +145,21 @@ std::string quote_string(std::string_view v) {
   std::string s = "\"";
   for (unsigned char c : v) {
     switch (c) {
-      case '"': s += "\\\""; break;
-      case '\\': s += "\\\\"; break;
-      case '\n': s += "\\n"; break;
-      case '\t': s += "\\t"; break;
-      case '\r': s += "\\r"; break;
+      case '"':
+        s += "\\\"";
+        break;
+      case '\\':
+        s += "\\\\";
+        break;
+      case '\n':
+        s += "\\n";
+        break;
+      case '\t':
+        s += "\\t";
+        break;
+      case '\r':
+        s += "\\r";
+        break;
       default:
         if (c < 0x20 || c == 0x7f)
           s += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
@@ -189,8 +200,7 @@ std::string format_value(const toml::node& n) {
   if (auto v = n.value_exact<bool>()) return *v ? "true" : "false";
   if (const auto* a = n.as_array()) {
     std::string s = "[";
-    for (std::size_t i = 0; i < a->size(); ++i)
-      s += (i ? ", " : "") + format_value(*a->get(i));
+    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + format_value(*a->get(i));
     return s + "]";
   }
   if (const auto* t = n.as_table()) return format_inline_table(*t);
@@ -281,8 +291,8 @@ void CaseTable::allow(std::string_view key) const { mark(key); }
 
 void CaseTable::apply_default(std::string_view key, toml::node&& value) const {
   value.visit([&](auto&& v) { table_->insert_or_assign(key, std::move(v)); });
-  owner_->origin_[full_key(key)] = {fmt::format("{} (default of '{}')", file().string(), full_key(key)),
-                                    "default"};
+  owner_->origin_[full_key(key)] = {
+      fmt::format("{} (default of '{}')", file().string(), full_key(key)), "default"};
 }
 
 std::filesystem::path CaseTable::data_file(std::string_view key,
@@ -293,8 +303,8 @@ std::filesystem::path CaseTable::data_file(std::string_view key,
   fs::path p(given);
   if (p.is_relative()) p = base_dir / p;
   if (!fs::exists(p))
-    throw InputError(fmt::format("{}: {} '{}': no such file {}", where(key), role, full_key(key),
-                                 p.string()));
+    throw InputError(
+        fmt::format("{}: {} '{}': no such file {}", where(key), role, full_key(key), p.string()));
   const InputFile& in = owner_->record_input(role, p);
   const std::string hash_key = std::string(key) + "_sha256";
   mark(hash_key);
@@ -321,7 +331,8 @@ bool CaseTable::has(std::string_view key) const { return node(key) != nullptr; }
 double CaseTable::number(std::string_view key, std::string_view expected) const {
   const toml::node* n = node(key);
   if (!n)
-    throw InputError(fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
+    throw InputError(
+        fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
   mark(key);
   if (auto v = n->value<double>()) return *v;
   throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
@@ -343,7 +354,8 @@ double CaseTable::integer_or(std::string_view key, std::int64_t fallback) const 
 std::string CaseTable::string(std::string_view key, std::string_view expected) const {
   const toml::node* n = node(key);
   if (!n)
-    throw InputError(fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
+    throw InputError(
+        fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
   mark(key);
   if (auto v = n->value<std::string>()) return *v;
   throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
@@ -365,14 +377,17 @@ bool CaseTable::boolean_or(std::string_view key, bool fallback) const {
 std::vector<double> CaseTable::numbers(std::string_view key, std::string_view expected) const {
   const toml::node* n = node(key);
   if (!n)
-    throw InputError(fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
+    throw InputError(
+        fmt::format("{}: missing key '{}' (expected {})", where(), full_key(key), expected));
   mark(key);
   const auto* arr = n->as_array();
-  if (!arr) throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
+  if (!arr)
+    throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
   std::vector<double> out;
   for (const auto& e : *arr) {
     auto v = e.value<double>();
-    if (!v) throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
+    if (!v)
+      throw InputError(fmt::format("{}: key '{}' must be {}", where(key), full_key(key), expected));
     out.push_back(*v);
   }
   return out;
@@ -394,13 +409,15 @@ std::optional<CaseTable> CaseTable::optional_table(std::string_view key) const {
 
 std::vector<CaseTable> CaseTable::tables(std::string_view key) const {
   toml::node* n = table_->get(key);
-  if (!n) throw InputError(fmt::format("{}: missing array of tables [[{}]]", where(), full_key(key)));
+  if (!n)
+    throw InputError(fmt::format("{}: missing array of tables [[{}]]", where(), full_key(key)));
   auto* arr = n->as_array();
   if (!arr || !arr->is_array_of_tables())
     throw InputError(fmt::format("{}: '{}' must be an array of tables", where(key), full_key(key)));
   std::vector<CaseTable> out;
   for (std::size_t i = 0; i < arr->size(); ++i)
-    out.push_back(CaseTable(arr->get(i)->as_table(), fmt::format("{}[{}]", full_key(key), i), owner_));
+    out.push_back(
+        CaseTable(arr->get(i)->as_table(), fmt::format("{}[{}]", full_key(key), i), owner_));
   return out;
 }
 
@@ -432,8 +449,8 @@ CaseFile CaseFile::load(const std::filesystem::path& path) {
     f.path_ = path;
     return f;
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", path.string(), e.source().begin.line,
-                                 e.description()));
+    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", path.string(),
+                                 e.source().begin.line, e.description()));
   }
 }
 
@@ -444,8 +461,8 @@ CaseFile CaseFile::parse(std::string_view text, const std::filesystem::path& nam
     f.path_ = name;
     return f;
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", name.string(), e.source().begin.line,
-                                 e.description()));
+    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", name.string(),
+                                 e.source().begin.line, e.description()));
   }
 }
 
@@ -482,7 +499,8 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
         throw InputError(fmt::format("{}: '{}' is not an array, it cannot be indexed", what,
                                      key.substr(0, key.rfind('['))));
       follow_index(n, leaf, what);  // range check with the full message
-      v.visit([&](const auto& x) { arr->replace(arr->begin() + static_cast<std::ptrdiff_t>(k), x); });
+      v.visit(
+          [&](const auto& x) { arr->replace(arr->begin() + static_cast<std::ptrdiff_t>(k), x); });
     }
     origin_[key] = {what, "--set"};
     if (!leaf.index.empty()) origin_.emplace(key.substr(0, key.rfind('[')), Origin{what, "--set"});
@@ -548,9 +566,8 @@ void CaseFile::merge(std::string_view into_key, CaseFile&& preset, std::string_v
       rest = k.substr(from_key.size());
     else
       continue;
-    origin_.emplace(into_key.empty() ? rest.substr(rest[0] == '.' ? 1 : 0)
-                                     : std::string(into_key) + rest,
-                    o);
+    origin_.emplace(
+        into_key.empty() ? rest.substr(rest[0] == '.' ? 1 : 0) : std::string(into_key) + rest, o);
   }
   for (auto& in : preset.inputs_) inputs_.push_back(std::move(in));
 }
@@ -588,7 +605,8 @@ void CaseFile::annotate(std::string_view table_key, const std::string& note) {
   for (std::string line; std::getline(lines, line);) v.push_back(line);
 }
 
-const InputFile& CaseFile::record_input(const std::string& role, const std::filesystem::path& path) {
+const InputFile& CaseFile::record_input(const std::string& role,
+                                        const std::filesystem::path& path) {
   const auto abs = std::filesystem::weakly_canonical(std::filesystem::absolute(path));
   inputs_.push_back({role, abs, sha256_file(abs)});
   return inputs_.back();

@@ -42,7 +42,8 @@ class CaseTable {
   std::string string_or(std::string_view key, std::string_view fallback) const;
   bool boolean_or(std::string_view key, bool fallback) const;
   std::optional<CaseTable> optional_table(std::string_view key) const;
-  std::vector<double> numbers(std::string_view key, std::string_view expected = "an array of numbers") const;
+  std::vector<double> numbers(std::string_view key,
+                              std::string_view expected = "an array of numbers") const;
   std::vector<CaseTable> tables(std::string_view key) const;  // array of tables
   // Marks an optional key as known without applying a default (read later, or only sometimes).
   void allow(std::string_view key) const;

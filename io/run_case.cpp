@@ -6,13 +6,13 @@
 #include <cmath>
 
 #include "io/case_file.hpp"
-#include "io/wheelset_file.hpp"
 #include "io/excitation_file.hpp"
 #include "io/irregularity_file.hpp"
 #include "io/modal_file.hpp"
 #include "io/profile_files.hpp"
 #include "io/track_file.hpp"
 #include "io/vehicle_file.hpp"
+#include "io/wheelset_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -80,25 +80,29 @@ fs::path expand_preset(CaseFile& file, const CaseTable& t, std::string_view key,
   return in.path;
 }
 
+// track.kind = "rigid" with an FE description (a preset or inline tables): the FE track is still
+// read and checked, gives the default rigid length and start zone, and stays in the resolved
+// case, so switching the kind is one --set either way (docs/run.md, "Switching track.kind").
 void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
   const CaseTable t = file.ensure_table("track");
   const std::string kind = t.string_or("kind", "fe");
-  if (kind == "rigid") {
-    tr.kind = TrackKind::kRigid;
-    tr.length = positive(t, "length", "rigid track length in m");
-    tr.end_zone = 0.0;
-    return;
-  }
-  if (kind != "fe")
+  if (kind != "fe" && kind != "rigid")
     throw InputError(fmt::format("{}: track.kind = \"{}\": expected \"fe\" or \"rigid\"",
                                  t.where("kind"), kind));
-  tr.kind = TrackKind::kFiniteElement;
+  tr.kind = kind == "rigid" ? TrackKind::kRigid : TrackKind::kFiniteElement;
+  const bool has_fe = t.has("preset") || t.has("rail");
+  t.allow("length");
+  if (tr.kind == TrackKind::kRigid && !has_fe) {
+    tr.length = positive(t, "length", "rigid track length in m");
+    tr.end_zone = tr.start_zone = 0.0;
+    return;
+  }
   fs::path section_base = base;
   if (t.has("preset")) {
     tr.preset = expand_preset(file, t, "preset", "track", base, "track preset",
                               "a track file path (cases/tracks/*.toml)");
     section_base = tr.preset.parent_path();  // rail.section is relative to the track file
-  } else if (!t.has("rail")) {
+  } else if (!has_fe) {
     throw InputError(fmt::format(
         "{}: track.kind = \"fe\" needs track.preset (a track file, cases/tracks/*.toml) or the "
         "track tables inline ([track.rail], [track.sleeper], [track.pad], ...; docs/track.md)",
@@ -106,8 +110,23 @@ void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
   }
   expand_rail_section(file, "track", section_base);
   tr.params = read_track_tables(file.ensure_table("track"), "track");
-  tr.length = static_cast<double>(tr.params.sleeper_count + 1) * tr.params.sleeper_spacing;
+  const double fe_length =
+      static_cast<double>(tr.params.sleeper_count + 1) * tr.params.sleeper_spacing;
+  tr.start_zone = tr.params.ends.length;
+  if (tr.kind == TrackKind::kRigid) {
+    tr.length = t.number_or("length", fe_length);
+    positive(t, "length", "rigid track length in m");
+    tr.end_zone = 0.0;
+    return;
+  }
+  tr.length = fe_length;
   tr.end_zone = tr.params.ends.length;
+  // A length left from a rigid variant must be the FE rail's.
+  if (t.has("length") && std::abs(t.number("length") - fe_length) > 1e-9 * fe_length)
+    throw InputError(fmt::format(
+        "{}: track.length = {} m applies to rigid rails; the FE track is (sleeper.count + 1) x "
+        "sleeper.spacing = {} m long (change track.sleeper.count, or remove track.length)",
+        t.where("length"), t.number("length"), fe_length));
 }
 
 // A profile given by name (S1002, 60E1, cone-1:40) stays; a file becomes an absolute path with
@@ -339,8 +358,10 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     throw InputError(fmt::format("{}: run.transient = {} s must be shorter than run.t_end = {} s",
                                  run.where("transient"), c.run.transient, c.run.t_end));
   c.run.sample_rate = positive(run, "sample_rate", "output sampling rate in Hz");
-  // Default start: the rear wheelset 5 m (8 sleeper bays) past the end zone.
-  c.run.x_start = run.number_or("x_start", c.track.end_zone + vehicle_half_length(c.vehicle) + 5.0);
+  // Default start: the rear wheelset 5 m (8 sleeper bays) past the end zone (of the FE track,
+  // also when it runs as rigid rails, so that both kinds start at the same place).
+  c.run.x_start =
+      run.number_or("x_start", c.track.start_zone + vehicle_half_length(c.vehicle) + 5.0);
 
   {
     const auto s = std::optional<CaseTable>(file.ensure_table("solver"));

@@ -28,18 +28,21 @@ enum class TrackKind { kFiniteElement, kRigid };
 
 struct TrackSettings {
   TrackKind kind = TrackKind::kFiniteElement;
-  std::filesystem::path preset;  // FE: the track file (cases/tracks/*.toml)
-  model::TrackParams params;     // FE: the track with the case's overrides
-  double length = 0.0;           // m, rail length: FE (sleeper_count + 1) spacing; rigid: given
-  double end_zone = 0.0;         // m, absorbing zone at each end the vehicle must stay out of
+  std::filesystem::path preset;  // the track file (cases/tracks/*.toml) or empty (inline)
+  // The FE track with the case's overrides (FE, or rigid rails with an FE description).
+  model::TrackParams params;
+  double length = 0.0;    // m, rail length: FE (sleeper_count + 1) spacing; rigid: given
+  double end_zone = 0.0;  // m, absorbing zone at each end the vehicle must stay out of
+  // m, the FE end zone also on rigid rails derived from an FE description (default run.x_start)
+  double start_zone = 0.0;
 };
 
 struct WheelsetSettings {
   int model = 1;           // 1 rigid, 2 umbrella, 3 bending, 4 both (paper §2.2)
   std::vector<int> modes;  // explicit 1-based mode numbers (overrides `model`), may be empty
-  std::filesystem::path modal_file;     // modal JSON (railflex modes / imported), absolute, or empty
-  std::filesystem::path geometry;       // the wheelset FE file [wheelset.fe] came from, or empty
-  std::optional<WheelsetCase> fe;       // [wheelset.fe]: the built-in FE description, or none
+  std::filesystem::path modal_file;  // modal JSON (railflex modes / imported), absolute, or empty
+  std::filesystem::path geometry;    // the wheelset FE file [wheelset.fe] came from, or empty
+  std::optional<WheelsetCase> fe;    // [wheelset.fe]: the built-in FE description, or none
   std::optional<double> damping_ratio;  // overrides every mode's damping ratio
   double fmax = 0.0;                    // Hz, modes above are dropped (0: keep all)
   // Loaded when modal_file is given (and checked against the vehicle and contact geometry).

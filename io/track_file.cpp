@@ -125,18 +125,16 @@ model::TrackParams read_track_tables(const CaseTable& root, std::string_view def
   if (has_length) {
     const double le = rr.positive("element_length", "an element length in m");
     if (le > p.sleeper_spacing * (1.0 + 1e-12))
-      throw InputError(
-          fmt::format("{}: key '{}' = {} m is longer than a sleeper bay "
-                      "(sleeper.spacing = {} m)",
-                      rail.where("element_length"), rail.full_key("element_length"), le,
-                      p.sleeper_spacing));
+      throw InputError(fmt::format(
+          "{}: key '{}' = {} m is longer than a sleeper bay "
+          "(sleeper.spacing = {} m)",
+          rail.where("element_length"), rail.full_key("element_length"), le, p.sleeper_spacing));
     const double n = std::round(p.sleeper_spacing / le);
     if (std::abs(n * le - p.sleeper_spacing) > 1e-9 * p.sleeper_spacing)
-      throw InputError(
-          fmt::format("{}: key '{}' = {} m must divide the sleeper spacing {} m "
-                      "into whole elements",
-                      rail.where("element_length"), rail.full_key("element_length"), le,
-                      p.sleeper_spacing));
+      throw InputError(fmt::format(
+          "{}: key '{}' = {} m must divide the sleeper spacing {} m "
+          "into whole elements",
+          rail.where("element_length"), rail.full_key("element_length"), le, p.sleeper_spacing));
     p.elements_per_bay = static_cast<int>(n);
   } else if (has_count) {
     p.elements_per_bay = rr.count("elements_per_bay", 1, "a number of elements per bay");

@@ -72,7 +72,8 @@ WheelsetCase read_wheelset_tables(const CaseTable& root, std::string_view defaul
   auto& o = c.options;
   if (auto m = root.optional_table("mesh")) {
     o.mesh.element_size = m->number_or("element_size", o.mesh.element_size);
-    o.mesh.min_web_layers = static_cast<int>(m->integer_or("min_web_layers", o.mesh.min_web_layers));
+    o.mesh.min_web_layers =
+        static_cast<int>(m->integer_or("min_web_layers", o.mesh.min_web_layers));
     o.mesh.refine = static_cast<int>(m->integer_or("refine", o.mesh.refine));
   }
   if (auto m = root.optional_table("modes")) {

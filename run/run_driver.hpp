@@ -8,12 +8,11 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <functional>
 
 #include "io/input_file.hpp"
 #include "run/spectrum.hpp"

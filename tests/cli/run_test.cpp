@@ -4,15 +4,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "io/case_file.hpp"
 #include "support/cli_runner.hpp"
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::WithinRel;
 namespace fs = std::filesystem;
 
 namespace {
@@ -201,13 +201,15 @@ TEST_CASE("railflex run: summary.json reports the model's sizes and contact coun
   for (const auto& in : s["inputs"]) CHECK(in["sha256"].get<std::string>().size() == 64);
 }
 
-TEST_CASE("railflex run: --set of a track-preset key shows in the resolved case and changes "
-          "the result",
-          "[cli][run][resolved]") {
+TEST_CASE(
+    "railflex run: --set of a track-preset key shows in the resolved case and changes "
+    "the result",
+    "[cli][run][resolved]") {
   // FE track from the paper case's preset, shortened (60 sleepers, 2 m end zones) for speed.
-  const std::string base = " --quiet --set track.sleeper.count=60"
-                           " --set track.ends.damping_zone_length=2.0 --t-end 0.003"
-                           " --set run.transient=0";
+  const std::string base =
+      " --quiet --set track.sleeper.count=60"
+      " --set track.ends.damping_zone_length=2.0 --t-end 0.003"
+      " --set run.transient=0";
   const fs::path a = scratch_dir() / "pad_a", b = scratch_dir() / "pad_b";
   Run r = run("run " + kCase + " --out " + a.string() + base);
   INFO(r.err);
@@ -226,6 +228,47 @@ TEST_CASE("railflex run: --set of a track-preset key shows in the resolved case 
   CHECK(da > 0.0);
   CHECK(db < da);
   CHECK(db > 0.5 * da);
+}
+
+TEST_CASE("railflex run: --set track.kind switches an FE case to rigid rails and back",
+          "[cli][run][resolved]") {
+  const std::string base =
+      " --quiet --set track.sleeper.count=60"
+      " --set track.ends.damping_zone_length=2.0 --t-end 0.003"
+      " --set run.transient=0";
+  const fs::path fe = scratch_dir() / "kind_fe", rigid = scratch_dir() / "kind_rigid",
+                 back = scratch_dir() / "kind_back";
+  Run r = run("run " + kCase + " --out " + fe.string() + base);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  r = run("run " + kCase + " --out " + rigid.string() + base + " --set track.kind=\"rigid\"");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto rt = resolved(rigid);
+  const toml::table& t = rt.table();
+  CHECK(t.at_path("track.kind").value<std::string>() == "rigid");
+  // The rigid rails take the FE rail's length, (60 + 1) x 0.6 m, and the FE description stays.
+  CHECK_THAT(*t.at_path("track.length").value<double>(), WithinRel(61 * 0.6, 1e-12));
+  CHECK(t.at_path("track.pad.kz").value<double>() == 6.5e7);
+  // Both start at the same place (the FE end zone + half the wheelbase + 5 m = 17 m).
+  CHECK(t.at_path("run.x_start").value<double>() ==
+        resolved(fe).table().at_path("run.x_start").value<double>());
+  CHECK_THAT(*t.at_path("run.x_start").value<double>(), WithinRel(2.0 + 10.0 + 5.0, 1e-12));
+  // Rigid rails do not deflect: with no irregularity the rail crown stays at 0 exactly.
+  const auto zr = nlohmann::json::parse(slurp(rigid / "summary.json"))["channels"]["w1l_rail_z"];
+  CHECK(zr["max"].get<double>() == 0.0);
+  CHECK(zr["min"].get<double>() == 0.0);
+  // Back to the FE track from the rigid run's resolved case: the FE run again, byte for byte.
+  r = run("run " + (rigid / "case.resolved.toml").string() + " --out " + back.string() +
+          " --quiet --set track.kind=\"fe\"");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(slurp(back / "timeseries.csv") == slurp(fe / "timeseries.csv"));
+  // A rigid length that is not the FE rail's is refused for the FE track.
+  r = run("run " + (rigid / "case.resolved.toml").string() + " --out " + back.string() +
+          " --quiet --set track.kind=\"fe\" --set track.length=50.0");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("track.length = 50 m applies to rigid rails"));
 }
 
 TEST_CASE("railflex run: the paper's sleeper case peaks at V/0.6", "[.][slow][cli][run]") {

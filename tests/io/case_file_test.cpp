@@ -1,12 +1,13 @@
+#include "io/case_file.hpp"
+
 #include <catch2/catch.hpp>
 
-#include "io/case_file.hpp"
 #include "model/common/errors.hpp"
 
-using railflex::InputError;
-using railflex::io::CaseFile;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
+using railflex::InputError;
+using railflex::io::CaseFile;
 
 TEST_CASE("case file: values are addressed by dotted key and overridable") {
   auto f = CaseFile::parse("[track.pad]\nkz = 6.5e7\ncz = 7.5e4\n", "t.toml");
