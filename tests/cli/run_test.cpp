@@ -56,6 +56,13 @@ TEST_CASE("railflex run: bad input exits 2 and writes nothing", "[cli][run]") {
   r = run("run " + kCase + " --out " + out.string() + " --t-end 3");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("too short"));
+  // --set forms that cannot address a value.
+  r = run("run " + kCase + " --out " + out.string() + " --set 'wheelset.modes[4]=2'");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--set 'wheelset.modes[4]=2'") && Contains("no array 'modes'"));
+  r = run("run " + kCase + " --out " + out.string() + " --set 'run.speed[x]=2'");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("'[x]' is not an array index"));
   r = run("run " + std::string(RAILFLEX_SOURCE_DIR) + "/cases/paper/no-such-case.toml --out " +
           out.string());
   CHECK(r.code == 2);
@@ -104,8 +111,9 @@ railflex::io::CaseFile resolved(const fs::path& dir) {
 
 TEST_CASE("railflex run: the resolved case alone reruns bit-identically and resolves to itself",
           "[cli][run][resolved]") {
-  // Rigid rails, a few ms: the paper-like example plus a measured irregularity (a copy the test
-  // can edit) and a wheel profile file, so that every kind of file reference is exercised.
+  // Rigid rails, a few ms, Model IV (modes from the wheelset FE file, which the resolved case
+  // holds inline): the paper-like example plus a measured irregularity (a copy the test can
+  // edit) and a wheel profile file, so that every kind of preset and file reference is exercised.
   const fs::path dir = scratch_dir() / "resolved";
   fs::remove_all(dir);
   fs::create_directories(dir / "fresh");
@@ -114,7 +122,7 @@ TEST_CASE("railflex run: the resolved case alone reruns bit-identically and reso
   const std::string rigid =
       std::string(RAILFLEX_SOURCE_DIR) + "/cases/examples/rigid-irr1-300-model4.toml";
   const std::string args =
-      " --quiet --set wheelset.model=1 --t-end 0.005 --set run.transient=0"
+      " --quiet --t-end 0.005 --set run.transient=0"
       " --set irregularity.site.type=\"measured\" --set irregularity.site.file=\"" +
       csv.string() +
       "\""

@@ -2,10 +2,13 @@
 // is rejected before any simulation, naming the key and line.
 #include "io/run_case.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include "io/case_file.hpp"
 #include "io/modal_file.hpp"
 #include "model/common/errors.hpp"
 #include "solvers/integrator_factory.hpp"
@@ -191,4 +194,47 @@ TEST_CASE("run case: solver.name takes every integrator; bad solver settings are
   const auto r = write("solver_step_ida.toml",
                        base_case() + "\n[solver]\nname = \"ida\"\nrtol = 1e-5\natol = 1e-8\n");
   CHECK_THAT(error_of(r, {"solver.step=1e-5"}), Contains("applies only to the fixed-step"));
+}
+
+TEST_CASE("run case: a bad preset value is reported with the preset's file and line", "[io][run]") {
+  // A copy of the CRH380A preset with a negative primary stiffness on a known line.
+  std::ifstream in(kSrc / "cases/vehicles/crh380a.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("kz = 1.176e6");
+  REQUIRE(at != std::string::npos);
+  const long line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
+  text.replace(at, 12, "kz = -1.0e6 ");
+  const fs::path preset = write("bad-vehicle.toml", text);
+  std::string c = base_case();
+  c.replace(c.find((kSrc / "cases/vehicles/crh380a.toml").string()),
+            (kSrc / "cases/vehicles/crh380a.toml").string().size(), preset.string());
+  const std::string e = error_of(write("bad-preset-case.toml", c));
+  CHECK_THAT(e, Contains(preset.string() + ":" + std::to_string(line)));
+  CHECK_THAT(e, Contains("vehicle.primary.kz"));
+  // The same key set by --set is reported as the option.
+  CHECK_THAT(error_of(write("ok2.toml", base_case()), {"vehicle.primary.kz=-2.0"}),
+             Contains("--set 'vehicle.primary.kz=-2.0'"));
+}
+
+TEST_CASE("run case: the resolved case loads to the same case", "[io][run]") {
+  // FE paper case (track, rail section, vehicle, geometry and wheelset presets): its resolved
+  // text, loaded from a directory with no presets, gives the same parameters and text.
+  const auto a = load_run_case(kSrc / "cases/paper/irr1-300-model4.toml", {"track.pad.kz=7e7"});
+  const fs::path p = write("resolved-alone.toml", a.resolved_toml);
+  const auto b = load_run_case(p);
+  CHECK(b.track.params.pad_vertical.k == 7e7);
+  CHECK(b.track.params.rail.name == a.track.params.rail.name);
+  CHECK(b.track.params.rail.i_vertical == a.track.params.rail.i_vertical);
+  CHECK(b.track.length == a.track.length);
+  CHECK(b.run.x_start == a.run.x_start);
+  CHECK(b.vehicle.primary.kz == a.vehicle.primary.kz);
+  CHECK(b.contact.geometry.flange_back == a.contact.geometry.flange_back);
+  REQUIRE(b.wheelset.fe);
+  CHECK(b.wheelset.fe->geometry.wheel.web_thickness == a.wheelset.fe->geometry.wheel.web_thickness);
+  CHECK(b.wheelset.fe->geometry.axle.size() == a.wheelset.fe->geometry.axle.size());
+  CHECK(railflex::io::CaseFile::parse(b.resolved_toml, "b").table() ==
+        railflex::io::CaseFile::parse(a.resolved_toml, "a").table());
+  // Inputs: the case, the vehicle, track, rail section, geometry and wheelset files.
+  CHECK(a.inputs.size() == 6);
+  CHECK(b.inputs.size() == 1);  // only itself
 }
