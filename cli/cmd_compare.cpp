@@ -151,7 +151,9 @@ int run(const Options& o) {
     t_end = t0 + c.run.t_end;
     outputs = static_cast<int>(std::floor((c.run.t_end - transient) * c.run.sample_rate + 1e-9));
     channel = "w1l_normal_force";
-    spec.case_key = "case=" + c.resolved_toml;
+    // The resolved case's content only (its comments name the case's path and origins).
+    spec.case_key =
+        "case=" + railflex::io::CaseFile::parse(c.resolved_toml, "resolved").resolved_text();
     spec.base_options = railflex::run::integrator_options(c.solver);
     spec.base_options.max_step = 0.0;  // the setting alone controls the step
     spec.atol_ratio = c.solver.atol / c.solver.rtol;

@@ -1,5 +1,5 @@
 // `railflex run <case.toml> [--out DIR] [--set key=value ...] [--t-end T] [--solver NAME]
-// [--check]`: the coupled vehicle-track simulation of a run case (docs/run.md).
+// [--check] [--resolve]`: the coupled vehicle-track simulation of a run case (docs/run.md).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -21,6 +21,7 @@ struct RunOptions {
   std::optional<double> t_end;
   std::string solver;  // --solver NAME = --set solver.name=NAME
   bool check = false;
+  bool resolve = false;
   bool quiet = false;
 };
 
@@ -68,6 +69,10 @@ int run(const RunOptions& o) {
   auto set = o.set;
   if (!o.solver.empty()) set.push_back("solver.name=" + o.solver);
   const auto c = railflex::io::load_run_case(o.case_file, set, o.t_end);
+  if (o.resolve) {
+    std::cout << c.resolved_toml;
+    return 0;
+  }
   if (o.check) {
     print_case(c);
     return 0;
@@ -120,6 +125,9 @@ const bool registered = railflex::cli::register_command(
                      "rosenbrock4, zhai, genalpha, newmark; fixed-step ones need "
                      "--set solver.step=H");
       app.add_flag("--check", o->check, "validate the case and exit without simulating");
+      app.add_flag("--resolve", o->resolve,
+                   "validate the case and print its self-contained resolved form (as "
+                   "DIR/case.resolved.toml) to stdout, without simulating");
       app.add_flag("--quiet", o->quiet, "no progress line");
       return [o] { return run(*o); };
     });

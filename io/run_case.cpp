@@ -337,7 +337,7 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
                       std::optional<double> t_end) {
   CaseFile file = CaseFile::load(path);
   std::vector<std::string> all = overrides;
-  if (t_end) all.push_back(fmt::format("run.t_end={:.17g}", *t_end));
+  if (t_end) all.push_back(fmt::format("run.t_end={}", *t_end));  // shortest exact form
   file.apply_overrides(all);
   const fs::path base = path.parent_path();
   const InputFile self = file.record_input("case", path);
@@ -364,54 +364,54 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
       run.number_or("x_start", c.track.start_zone + vehicle_half_length(c.vehicle) + 5.0);
 
   {
-    const auto s = std::optional<CaseTable>(file.ensure_table("solver"));
-    c.solver.name = s->string_or("name", c.solver.name);
-    if (!is_solver_name(c.solver.name))
-      throw InputError(
-          fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
-                      s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
-    const bool fixed = is_fixed_step_solver(c.solver.name);
-    s->number_or("rtol", c.solver.rtol);
-    s->number_or("atol", c.solver.atol);
-    c.solver.rtol = positive(*s, "rtol", "relative tolerance");
-    c.solver.atol = positive(*s, "atol", "absolute tolerance");
-    if (fixed) {
-      if (!s->has("step"))
+      const auto s = std::optional<CaseTable>(file.ensure_table("solver"));
+      c.solver.name = s->string_or("name", c.solver.name);
+      if (!is_solver_name(c.solver.name))
+        throw InputError(
+            fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
+                        s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
+      const bool fixed = is_fixed_step_solver(c.solver.name);
+      s->number_or("rtol", c.solver.rtol);
+      s->number_or("atol", c.solver.atol);
+      c.solver.rtol = positive(*s, "rtol", "relative tolerance");
+      c.solver.atol = positive(*s, "atol", "absolute tolerance");
+      if (fixed) {
+        if (!s->has("step"))
+          throw InputError(fmt::format(
+              "{}: solver.step is required for the fixed-step integrator \"{}\" (the step in s, "
+              "e.g. step = 1e-5)",
+              s->where("name"), c.solver.name));
+        c.solver.step = positive(*s, "step", "fixed step in s");
+      } else if (s->has("step")) {
         throw InputError(fmt::format(
-            "{}: solver.step is required for the fixed-step integrator \"{}\" (the step in s, "
-            "e.g. step = 1e-5)",
-            s->where("name"), c.solver.name));
-      c.solver.step = positive(*s, "step", "fixed step in s");
-    } else if (s->has("step")) {
-      throw InputError(fmt::format(
-          "{}: solver.step applies only to the fixed-step integrators rk4, zhai, genalpha and "
-          "newmark, not to \"{}\" (its step is adaptive: set solver.rtol/atol)",
-          s->where("step"), c.solver.name));
-    }
-    c.solver.rho_inf = s->number_or("rho_inf", c.solver.rho_inf);
-    if (!(c.solver.rho_inf >= 0.0 && c.solver.rho_inf <= 1.0))
-      throw InputError(fmt::format(
-          "{}: solver.rho_inf = {} must lie in [0, 1] (generalized-alpha spectral radius at "
-          "infinite frequency)",
-          s->where("rho_inf"), c.solver.rho_inf));
-    c.solver.atol_velocity =
-        non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
-    c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
-    const double order = s->integer_or("max_order", 5);
-    if (order != std::floor(order) || order < 1.0 || order > 5.0)
-      throw InputError(fmt::format("{}: solver.max_order must be an integer 1..5, got {}",
-                                   s->where("max_order"), order));
-    c.solver.max_order = static_cast<int>(order);
-    c.solver.linear_solver = s->string_or("linear_solver", "auto");
-    if (c.solver.linear_solver != "auto" && c.solver.linear_solver != "dense" &&
-        c.solver.linear_solver != "klu" && c.solver.linear_solver != "klu-reduced")
-      throw InputError(
-          fmt::format("{}: solver.linear_solver = \"{}\": expected auto, dense, klu or klu-reduced",
-                      s->where("linear_solver"), c.solver.linear_solver));
-    c.solver.error_test = s->string_or("error_test", c.solver.error_test);
-    if (c.solver.error_test != "differential" && c.solver.error_test != "all")
-      throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",
-                                   s->where("error_test"), c.solver.error_test));
+            "{}: solver.step applies only to the fixed-step integrators rk4, zhai, genalpha and "
+            "newmark, not to \"{}\" (its step is adaptive: set solver.rtol/atol)",
+            s->where("step"), c.solver.name));
+      }
+      c.solver.rho_inf = s->number_or("rho_inf", c.solver.rho_inf);
+      if (!(c.solver.rho_inf >= 0.0 && c.solver.rho_inf <= 1.0))
+        throw InputError(fmt::format(
+            "{}: solver.rho_inf = {} must lie in [0, 1] (generalized-alpha spectral radius at "
+            "infinite frequency)",
+            s->where("rho_inf"), c.solver.rho_inf));
+      c.solver.atol_velocity =
+          non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
+      c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
+      const double order = s->integer_or("max_order", 5);
+      if (order != std::floor(order) || order < 1.0 || order > 5.0)
+        throw InputError(fmt::format("{}: solver.max_order must be an integer 1..5, got {}",
+                                     s->where("max_order"), order));
+      c.solver.max_order = static_cast<int>(order);
+      c.solver.linear_solver = s->string_or("linear_solver", "auto");
+      if (c.solver.linear_solver != "auto" && c.solver.linear_solver != "dense" &&
+          c.solver.linear_solver != "klu" && c.solver.linear_solver != "klu-reduced")
+        throw InputError(fmt::format(
+            "{}: solver.linear_solver = \"{}\": expected auto, dense, klu or klu-reduced",
+            s->where("linear_solver"), c.solver.linear_solver));
+      c.solver.error_test = s->string_or("error_test", c.solver.error_test);
+      if (c.solver.error_test != "differential" && c.solver.error_test != "all")
+        throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",
+                                     s->where("error_test"), c.solver.error_test));
   }
   file.check_all_used();
 

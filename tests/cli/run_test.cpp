@@ -147,6 +147,12 @@ TEST_CASE("railflex run: the resolved case alone reruns bit-identically and reso
   CHECK(t.at_path("contact.wheel_profile_sha256").value<std::string>()->size() == 64);
   CHECK(t.at_path("irregularity.site.file_sha256").value<std::string>()->size() == 64);
 
+  // --resolve prints the same case without running it.
+  const Run printed =
+      run("run " + rigid + " --resolve" + args.substr(std::string(" --quiet").size()));
+  REQUIRE(printed.code == 0);
+  CHECK(railflex::io::CaseFile::parse(printed.out, "printed.toml").table() == t);
+
   // Only case.resolved.toml, in a directory with nothing beside it.
   fs::copy_file(dir / "a/case.resolved.toml", dir / "fresh/case.toml");
   r = run("run " + (dir / "fresh/case.toml").string() + " --quiet --out " + (dir / "b").string());
