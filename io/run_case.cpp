@@ -92,6 +92,7 @@ void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
   tr.kind = kind == "rigid" ? TrackKind::kRigid : TrackKind::kFiniteElement;
   const bool has_fe = t.has("preset") || t.has("rail");
   t.allow("length");
+  t.allow("window_half_elements");
   if (tr.kind == TrackKind::kRigid && !has_fe) {
     tr.length = positive(t, "length", "rigid track length in m");
     tr.end_zone = tr.start_zone = 0.0;
@@ -121,6 +122,13 @@ void read_track(CaseFile& file, const fs::path& base, TrackSettings& tr) {
   }
   tr.length = fe_length;
   tr.end_zone = tr.params.ends.length;
+  const double half = t.integer_or("window_half_elements", tr.window_half_elements);
+  if (half != std::floor(half) || half < 2 || half > 1000)
+    throw InputError(fmt::format(
+        "{}: track.window_half_elements = {}: expected an integer >= 2 (rail elements each side "
+        "of a contact whose nodes it couples to)",
+        t.where("window_half_elements"), half));
+  tr.window_half_elements = static_cast<int>(half);
   // A length left from a rigid variant must be the FE rail's.
   if (t.has("length") && std::abs(t.number("length") - fe_length) > 1e-9 * fe_length)
     throw InputError(fmt::format(
@@ -193,6 +201,11 @@ void read_contact(CaseFile& file, const fs::path& base, const model::VehiclePara
         "{}: contact.creep = \"{}\": expected kalker, she (Kalker + Shen-Hedrick-Elkins), "
         "fastsim or polach",
         t.where("creep"), creep));
+  c.tangential = t.boolean_or("tangential", c.tangential);
+  c.second_point_gap = t.number_or("second_point_gap", c.second_point_gap);
+  if (!(c.second_point_gap > 0.0))
+    throw InputError(fmt::format("{}: contact.second_point_gap must be > 0 m, got {}",
+                                 t.where("second_point_gap"), c.second_point_gap));
   c.friction = t.number_or("friction", c.friction);
   c.youngs_modulus = t.number_or("youngs_modulus", c.youngs_modulus);
   c.poisson_ratio = t.number_or("poisson_ratio", c.poisson_ratio);
@@ -202,6 +215,59 @@ void read_contact(CaseFile& file, const fs::path& base, const model::VehiclePara
         fmt::format("{}: contact: friction and youngs_modulus must be > 0 and "
                     "0 < poisson_ratio < 0.5",
                     t.where()));
+}
+
+// The parameter table `name` of a creep law ([contact.fastsim], [contact.polach]): when the law
+// is used, absent keys take their defaults (written into the resolved case); when not, the table
+// may still be there (to switch laws by --set) and its keys are checked but nothing is added.
+struct LawTable {
+  std::optional<CaseTable> t;
+  bool used;
+  double value(const char* key, double fallback, bool integer = false) const {
+    if (!t) return fallback;
+    t->allow(key);
+    if (used && !t->has(key))
+      return integer ? t->integer_or(key, static_cast<std::int64_t>(fallback))
+                     : t->number_or(key, fallback);
+    return t->has(key) ? t->number(key) : fallback;
+  }
+  void check(bool ok, const char* key, double v, const char* expected) const {
+    if (!ok)
+      throw InputError(
+          fmt::format("{}: {} = {}: expected {}", t->where(key), t->full_key(key), v, expected));
+  }
+};
+
+LawTable law_table(CaseFile& file, const CaseTable& contact, const char* name, bool used) {
+  contact.allow(name);
+  if (used) return {file.ensure_table(std::string("contact.") + name), true};
+  return {contact.has(name) ? std::optional<CaseTable>(contact.table(name)) : std::nullopt, false};
+}
+
+// contact.fastsim.{nx, ny} and contact.polach.{k_a, k_s, mu_ratio, mu_decay, speed}; the
+// Polach speed defaults to run.speed.
+void read_creep_parameters(CaseFile& file, double run_speed, ContactSettings& c) {
+  const CaseTable contact = file.ensure_table("contact");
+  const LawTable f = law_table(file, contact, "fastsim", c.creep == model::CreepLaw::kFastsim);
+  for (auto [key, out] : {std::pair{"nx", &c.fastsim.nx}, std::pair{"ny", &c.fastsim.ny}}) {
+    const double n = f.value(key, *out, true);
+    if (f.t) f.check(n == std::floor(n) && n >= 1 && n <= 10000, key, n, "an integer >= 1");
+    *out = static_cast<int>(n);
+  }
+  const LawTable p = law_table(file, contact, "polach", c.creep == model::CreepLaw::kPolach);
+  auto& q = c.polach;
+  q.k_a = p.value("k_a", q.k_a);
+  q.k_s = p.value("k_s", std::min(q.k_s, q.k_a));  // at most k_a
+  q.mu_ratio = p.value("mu_ratio", q.mu_ratio);
+  q.mu_decay = p.value("mu_decay", q.mu_decay);
+  q.speed = p.value("speed", run_speed);
+  if (p.t) {
+    p.check(q.k_a > 0 && q.k_a <= 1, "k_a", q.k_a, "0 < k_a <= 1 (stick-area reduction)");
+    p.check(q.k_s > 0 && q.k_s <= q.k_a, "k_s", q.k_s, "0 < k_s <= k_a (slip-area reduction)");
+    p.check(q.mu_ratio > 0, "mu_ratio", q.mu_ratio, "mu_inf / mu_0 > 0");
+    p.check(q.mu_decay >= 0, "mu_decay", q.mu_decay, "a friction decay B >= 0 in s/m");
+    p.check(q.speed >= 0, "speed", q.speed, "a speed >= 0 in m/s");
+  }
 }
 
 void read_wheelset(CaseFile& file, const fs::path& base, WheelsetSettings& w) {
@@ -244,6 +310,7 @@ void read_wheelset(CaseFile& file, const fs::path& base, WheelsetSettings& w) {
     w.damping_ratio = z;
   }
   w.fmax = non_negative_or(t, "fmax", 0.0, "Hz");
+  w.spin = t.boolean_or("spin", w.spin);
   const bool flexible = w.model != 1 || !w.modes.empty();
   if (flexible && w.modal_file.empty() && !w.fe)
     throw InputError(
@@ -358,60 +425,65 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     throw InputError(fmt::format("{}: run.transient = {} s must be shorter than run.t_end = {} s",
                                  run.where("transient"), c.run.transient, c.run.t_end));
   c.run.sample_rate = positive(run, "sample_rate", "output sampling rate in Hz");
+  c.run.lateral_acceleration = run.number_or("lateral_acceleration", 0.0);
+  if (!std::isfinite(c.run.lateral_acceleration))
+    throw InputError(fmt::format("{}: run.lateral_acceleration must be a finite number in m/s^2",
+                                 run.where("lateral_acceleration")));
+  read_creep_parameters(file, c.run.speed, c.contact);
   // Default start: the rear wheelset 5 m (8 sleeper bays) past the end zone (of the FE track,
   // also when it runs as rigid rails, so that both kinds start at the same place).
   c.run.x_start =
       run.number_or("x_start", c.track.start_zone + vehicle_half_length(c.vehicle) + 5.0);
 
   {
-      const auto s = std::optional<CaseTable>(file.ensure_table("solver"));
-      c.solver.name = s->string_or("name", c.solver.name);
-      if (!is_solver_name(c.solver.name))
-        throw InputError(
-            fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
-                        s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
-      const bool fixed = is_fixed_step_solver(c.solver.name);
-      s->number_or("rtol", c.solver.rtol);
-      s->number_or("atol", c.solver.atol);
-      c.solver.rtol = positive(*s, "rtol", "relative tolerance");
-      c.solver.atol = positive(*s, "atol", "absolute tolerance");
-      if (fixed) {
-        if (!s->has("step"))
-          throw InputError(fmt::format(
-              "{}: solver.step is required for the fixed-step integrator \"{}\" (the step in s, "
-              "e.g. step = 1e-5)",
-              s->where("name"), c.solver.name));
-        c.solver.step = positive(*s, "step", "fixed step in s");
-      } else if (s->has("step")) {
+    const auto s = std::optional<CaseTable>(file.ensure_table("solver"));
+    c.solver.name = s->string_or("name", c.solver.name);
+    if (!is_solver_name(c.solver.name))
+      throw InputError(
+          fmt::format("{}: solver.name = \"{}\": unknown integrator, expected one of {}",
+                      s->where("name"), c.solver.name, fmt::join(solver_names(), ", ")));
+    const bool fixed = is_fixed_step_solver(c.solver.name);
+    s->number_or("rtol", c.solver.rtol);
+    s->number_or("atol", c.solver.atol);
+    c.solver.rtol = positive(*s, "rtol", "relative tolerance");
+    c.solver.atol = positive(*s, "atol", "absolute tolerance");
+    if (fixed) {
+      if (!s->has("step"))
         throw InputError(fmt::format(
-            "{}: solver.step applies only to the fixed-step integrators rk4, zhai, genalpha and "
-            "newmark, not to \"{}\" (its step is adaptive: set solver.rtol/atol)",
-            s->where("step"), c.solver.name));
-      }
-      c.solver.rho_inf = s->number_or("rho_inf", c.solver.rho_inf);
-      if (!(c.solver.rho_inf >= 0.0 && c.solver.rho_inf <= 1.0))
-        throw InputError(fmt::format(
-            "{}: solver.rho_inf = {} must lie in [0, 1] (generalized-alpha spectral radius at "
-            "infinite frequency)",
-            s->where("rho_inf"), c.solver.rho_inf));
-      c.solver.atol_velocity =
-          non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
-      c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
-      const double order = s->integer_or("max_order", 5);
-      if (order != std::floor(order) || order < 1.0 || order > 5.0)
-        throw InputError(fmt::format("{}: solver.max_order must be an integer 1..5, got {}",
-                                     s->where("max_order"), order));
-      c.solver.max_order = static_cast<int>(order);
-      c.solver.linear_solver = s->string_or("linear_solver", "auto");
-      if (c.solver.linear_solver != "auto" && c.solver.linear_solver != "dense" &&
-          c.solver.linear_solver != "klu" && c.solver.linear_solver != "klu-reduced")
-        throw InputError(fmt::format(
-            "{}: solver.linear_solver = \"{}\": expected auto, dense, klu or klu-reduced",
-            s->where("linear_solver"), c.solver.linear_solver));
-      c.solver.error_test = s->string_or("error_test", c.solver.error_test);
-      if (c.solver.error_test != "differential" && c.solver.error_test != "all")
-        throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",
-                                     s->where("error_test"), c.solver.error_test));
+            "{}: solver.step is required for the fixed-step integrator \"{}\" (the step in s, "
+            "e.g. step = 1e-5)",
+            s->where("name"), c.solver.name));
+      c.solver.step = positive(*s, "step", "fixed step in s");
+    } else if (s->has("step")) {
+      throw InputError(fmt::format(
+          "{}: solver.step applies only to the fixed-step integrators rk4, zhai, genalpha and "
+          "newmark, not to \"{}\" (its step is adaptive: set solver.rtol/atol)",
+          s->where("step"), c.solver.name));
+    }
+    c.solver.rho_inf = s->number_or("rho_inf", c.solver.rho_inf);
+    if (!(c.solver.rho_inf >= 0.0 && c.solver.rho_inf <= 1.0))
+      throw InputError(fmt::format(
+          "{}: solver.rho_inf = {} must lie in [0, 1] (generalized-alpha spectral radius at "
+          "infinite frequency)",
+          s->where("rho_inf"), c.solver.rho_inf));
+    c.solver.atol_velocity =
+        non_negative_or(*s, "atol_velocity", 0.0, "absolute tolerance of the velocities, m/s");
+    c.solver.max_step = non_negative_or(*s, "max_step", 0.0, "s, 0 = unlimited");
+    const double order = s->integer_or("max_order", 5);
+    if (order != std::floor(order) || order < 1.0 || order > 5.0)
+      throw InputError(fmt::format("{}: solver.max_order must be an integer 1..5, got {}",
+                                   s->where("max_order"), order));
+    c.solver.max_order = static_cast<int>(order);
+    c.solver.linear_solver = s->string_or("linear_solver", "auto");
+    if (c.solver.linear_solver != "auto" && c.solver.linear_solver != "dense" &&
+        c.solver.linear_solver != "klu" && c.solver.linear_solver != "klu-reduced")
+      throw InputError(
+          fmt::format("{}: solver.linear_solver = \"{}\": expected auto, dense, klu or klu-reduced",
+                      s->where("linear_solver"), c.solver.linear_solver));
+    c.solver.error_test = s->string_or("error_test", c.solver.error_test);
+    if (c.solver.error_test != "differential" && c.solver.error_test != "all")
+      throw InputError(fmt::format("{}: solver.error_test = \"{}\": expected differential or all",
+                                   s->where("error_test"), c.solver.error_test));
   }
   file.check_all_used();
 

@@ -35,6 +35,7 @@ struct TrackSettings {
   double end_zone = 0.0;  // m, absorbing zone at each end the vehicle must stay out of
   // m, the FE end zone also on rigid rails derived from an FE description (default run.x_start)
   double start_zone = 0.0;
+  int window_half_elements = 3;  // FE: rail elements each side of a contact in its node window
 };
 
 struct WheelsetSettings {
@@ -45,6 +46,7 @@ struct WheelsetSettings {
   std::optional<WheelsetCase> fe;    // [wheelset.fe]: the built-in FE description, or none
   std::optional<double> damping_ratio;  // overrides every mode's damping ratio
   double fmax = 0.0;                    // Hz, modes above are dropped (0: keep all)
+  bool spin = false;                    // spin perturbation DOF of each wheelset
   // Loaded when modal_file is given (and checked against the vehicle and contact geometry).
   std::optional<model::wheelset::WheelsetModalData> modal;
 };
@@ -59,14 +61,19 @@ struct ContactSettings {
   double friction = 0.3;
   double youngs_modulus = 2.1e11;  // Pa
   double poisson_ratio = 0.28;
+  bool tangential = true;            // false: normal contact only (no creep forces)
+  double second_point_gap = 1e-4;    // m, gap below which a candidate becomes an active point
+  model::FastsimParameters fastsim;  // contact.fastsim.* (creep = "fastsim")
+  model::PolachParameters polach;    // contact.polach.* (creep = "polach"); speed: run.speed
 };
 
 struct RunSettings {
-  double speed = 0.0;        // m/s, > 0
-  double t_end = 0.0;        // s
-  double x_start = 0.0;      // m, track position of the vehicle centre at t = 0
-  double transient = 0.0;    // s excluded from statistics
-  double sample_rate = 0.0;  // Hz
+  double speed = 0.0;                 // m/s, > 0
+  double t_end = 0.0;                 // s
+  double x_start = 0.0;               // m, track position of the vehicle centre at t = 0
+  double transient = 0.0;             // s excluded from statistics
+  double sample_rate = 0.0;           // Hz
+  double lateral_acceleration = 0.0;  // m/s^2, uniform lateral load on every body from t = 0
 };
 
 struct SolverSettings {

@@ -60,6 +60,13 @@ model::SystemConfig system_config(const io::RunCase& c) {
   s.contact.friction = c.contact.friction;
   s.contact.youngs_modulus = c.contact.youngs_modulus;
   s.contact.poisson_ratio = c.contact.poisson_ratio;
+  s.contact.tangential = c.contact.tangential;
+  s.contact.second_point_gap = c.contact.second_point_gap;
+  s.contact.fastsim = c.contact.fastsim;
+  s.contact.polach = c.contact.polach;
+  s.track.window_half_elements = c.track.window_half_elements;
+  s.wheelset_spin = c.wheelset.spin;
+  s.lateral_acceleration = c.run.lateral_acceleration;
   if (c.irregularity && c.irregularity->size() > 0) s.irregularity = c.irregularity;
   s.speed = c.run.speed;
   s.start_position = c.run.x_start;

@@ -238,3 +238,38 @@ TEST_CASE("run case: the resolved case loads to the same case", "[io][run]") {
   CHECK(a.inputs.size() == 6);
   CHECK(b.inputs.size() == 1);  // only itself
 }
+
+TEST_CASE("run case: model options are case keys with written-out defaults", "[io][run]") {
+  const auto p = write("options.toml", base_case());
+  const auto d = load_run_case(p);
+  // Defaults: those of model::SystemConfig (model/system/system_config.hpp).
+  CHECK(d.contact.tangential);
+  CHECK(d.contact.second_point_gap == 1e-4);
+  CHECK_FALSE(d.wheelset.spin);
+  CHECK(d.run.lateral_acceleration == 0.0);
+  const auto resolved = railflex::io::CaseFile::parse(d.resolved_toml, "r.toml");
+  CHECK(resolved.table().at_path("contact.second_point_gap").value<double>() == 1e-4);
+  CHECK(resolved.table().at_path("run.lateral_acceleration").value<double>() == 0.0);
+  // Law tables only where the law is used; the Polach speed follows run.speed (50 m/s here).
+  CHECK_FALSE(resolved.table().at_path("contact.polach"));
+  const auto c = load_run_case(
+      p, {"contact.creep=\"polach\"", "contact.polach.k_a=0.8", "contact.second_point_gap=2e-4",
+          "wheelset.spin=true", "run.lateral_acceleration=0.5"});
+  CHECK(c.contact.polach.k_a == 0.8);
+  CHECK(c.contact.polach.speed == 50.0);
+  CHECK(c.contact.second_point_gap == 2e-4);
+  CHECK(c.wheelset.spin);
+  CHECK(c.run.lateral_acceleration == 0.5);
+  const auto f = load_run_case(p, {"contact.creep=\"fastsim\"", "contact.fastsim.nx=10"});
+  CHECK(f.contact.fastsim.nx == 10);
+  CHECK(f.contact.fastsim.ny == 20);  // default (creep_laws.hpp)
+  // Bad values name their key.
+  CHECK_THAT(error_of(p, {"contact.second_point_gap=0"}), Contains("contact.second_point_gap"));
+  CHECK_THAT(error_of(p, {"contact.polach.k_s=2"}), Contains("contact.polach.k_s = 2"));
+  CHECK_THAT(error_of(p, {"contact.creep=\"fastsim\"", "contact.fastsim.ny=0.5"}),
+             Contains("contact.fastsim.ny"));
+  CHECK_THAT(error_of(p, {"contact.polach.kk=1"}), Contains("unknown key 'contact.polach.kk'"));
+  CHECK_THAT(
+      error_of(kSrc / "cases/paper/sleeper-300-model1.toml", {"track.window_half_elements=1"}),
+      Contains("track.window_half_elements = 1"));
+}
