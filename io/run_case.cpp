@@ -171,8 +171,8 @@ void read_contact(CaseFile& file, const fs::path& base, const model::VehiclePara
         file.set_value(std::string("contact.") + key, toml::value<double>(value),
                        "geometry preset");
     file.annotate("contact",
-                  fmt::format("contact: gauge, inclination, flange_back, tape_offset and r0 not "
-                              "set in the case are from geometry preset\n  {}\n  (sha256 {})",
+                  fmt::format("contact: gauge, inclination, flange_back, tape_offset, r0 (unless "
+                              "the case sets them) from geometry preset\n  {}\n  (sha256 {})",
                               in.path.string(), in.sha256));
   }
   c.geometry.gauge = t.number_or("gauge", c.geometry.gauge);
