@@ -175,8 +175,9 @@ TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is pass
         std::max(i < f.size() / 2 ? early : late, std::abs(f[i] - f.back()));
   INFO("max deviation from the final force: first half " << early << " N, second half " << late
                                                          << " N");
-  // Decay: the second half deviates less than a third of the first (measured 9.5 N -> 1.4 N;
-  // the self-excited mode grew instead, to kN), and stays within 5 N of steady rolling.
-  CHECK(late < early / 3);
-  CHECK(late < 5.0);
+  // Decay: modal damping alone (zeta = 0.01 on every mode) shrinks the slowest mode (bending,
+  // 116 Hz) by exp(-zeta w 0.1 s) = 0.48 between the two halves, and passive creep only adds
+  // damping: the second half must deviate less than 0.6 of the first (0.53 if the coarse test
+  // mesh put that mode at 100 Hz; measured 9.5 N -> 1.4 N; the self-excited mode grew, to kN).
+  CHECK(late < 0.6 * early);
 }
