@@ -344,6 +344,18 @@ void check_modal_interface(const RunCase& c, const model::wheelset::WheelsetModa
           "contact geometry): the modal data belong to another wheelset",
           c.file.string(), side, source, p[1], p[2], sign * e0, r0));
   }
+  // The primary suspension acts at the modal bearing points (axle-box centres): they must be
+  // where the vehicle's primary springs are (same 2 mm, the FE axle section's node spacing).
+  const double yb = c.vehicle.primary_semi_spacing;
+  for (const auto& [p, side, sign] :
+       {std::tuple{m.bearing_left, "left", -1.0}, std::tuple{m.bearing_right, "right", 1.0}}) {
+    if (std::abs(p[1] - sign * yb) > tol)
+      throw InputError(fmt::format(
+          "{}: the {} bearing interface point of modal data {} is at y = {:.4f} m; the vehicle's "
+          "primary suspension acts at y = {:.4f} m (vehicle.primary.semi_spacing): the modal "
+          "data belong to another wheelset",
+          c.file.string(), side, source, p[1], sign * yb));
+  }
   const auto& modes = m.modes;
   for (int k : c.wheelset.modes)
     if (k > static_cast<int>(modes.size()))

@@ -156,6 +156,17 @@ TEST_CASE("run case: flexible wheelset needs modal data; mismatched interface re
       error_of(p, {"wheelset.model=4", "wheelset.modal_file=\"" + modal.string() + "\""});
   CHECK_THAT(e, Contains("interface"));
   CHECK_THAT(e, Contains("another wheelset"));
+
+  // Right contact points, but the axle boxes 0.2 m off the primary springs (y = +-1.0 m).
+  m.contact_left = {0.0, -0.7465, 0.43};
+  m.contact_right = {0.0, 0.7465, 0.43};
+  m.bearing_left = {0.0, -1.2, 0.0};
+  m.bearing_right = {0.0, 1.2, 0.0};
+  railflex::io::write_modal_file(modal, m);
+  const std::string eb =
+      error_of(p, {"wheelset.model=4", "wheelset.modal_file=\"" + modal.string() + "\""});
+  CHECK_THAT(eb, Contains("bearing interface"));
+  CHECK_THAT(eb, Contains("primary_semi_spacing") || Contains("semi_spacing"));
 }
 
 TEST_CASE("run case: solver.name takes every integrator; bad solver settings are named",
