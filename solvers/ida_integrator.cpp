@@ -16,6 +16,7 @@
 
 #include "model/common/errors.hpp"
 #include "model/dae/fd_jacobian.hpp"
+#include "solvers/fast_reductions.hpp"
 #include "solvers/reduced_klu.hpp"
 #include "solvers/sundials_handles.hpp"
 
@@ -314,6 +315,9 @@ SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& r
   auto ctx = sun::make_context();
   auto y = sun::make_vector(sn, ctx);
   auto yp = sun::make_vector(sn, ctx);
+  // IDA clones its work vectors from y: they inherit the faster norms (fast_reductions.hpp).
+  use_fast_reductions(y);
+  use_fast_reductions(yp);
   auto yout = sun::make_vector(sn, ctx);
   auto ypout = sun::make_vector(sn, ctx);
   system.initial_guess(sun::view(y), sun::view(yp));
