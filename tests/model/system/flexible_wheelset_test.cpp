@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
 
 #include "io/wheelset_file.hpp"
+#include "model/dae/fd_jacobian.hpp"
 #include "model/excitation/harmonic.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "model/vehicle/vehicle.hpp"
@@ -180,4 +182,70 @@ TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is pass
   // damping: the second half must deviate less than 0.6 of the first (0.53 if the coarse test
   // mesh put that mode at 100 Hz; measured 9.5 N -> 1.4 N; the self-excited mode grew, to kN).
   CHECK(late < 0.6 * early);
+}
+
+TEST_CASE("Models II, III, IV and an explicit list retain the intended modes", "[system][modes]") {
+  auto cfg = test::rigid_track_config();
+  cfg.vehicle =
+      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
+  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  cfg.wheelset.modal = crh_modes();
+  int umbrella = 0, bending = 0;
+  for (const auto& m : cfg.wheelset.modal->modes)
+    (m.kind == model::wheelset::ModeKind::umbrella ? umbrella : bending) +=
+        m.kind == model::wheelset::ModeKind::umbrella ||
+        m.kind == model::wheelset::ModeKind::bending;
+  REQUIRE(umbrella > 0);
+  REQUIRE(bending > 0);
+  auto count = [&](model::WheelsetModel m, std::vector<int> list = {}) {
+    cfg.wheelset.model = m;
+    cfg.wheelset.modes = std::move(list);
+    const model::VehicleTrackSystem sys(cfg);
+    const auto names = sys.output_names();
+    // One channel ws<k>_mode<j> per retained mode and wheelset.
+    const auto channels = std::count_if(
+        names.begin(), names.end(), [](const std::string& s) { return s.starts_with("ws1_mode"); });
+    CHECK(channels == sys.num_modes_per_wheelset());
+    return sys.num_modes_per_wheelset();
+  };
+  // The modal data's own classification (umbrella: axisymmetric web modes; bending: harmonic 1
+  // axle modes, docs/flexible-wheelset.md) decides; torsion and axial modes stay out.
+  CHECK(count(model::WheelsetModel::kRigid) == 0);
+  CHECK(count(model::WheelsetModel::kUmbrella) == umbrella);
+  CHECK(count(model::WheelsetModel::kBending) == bending);
+  CHECK(count(model::WheelsetModel::kFull) == umbrella + bending);
+  CHECK(count(model::WheelsetModel::kExplicit, {0, 2}) == 2);
+}
+
+TEST_CASE("Model IV Jacobian agrees with central differences, modal columns included",
+          "[system][modes]") {
+  auto cfg = test::rigid_track_config(83.333);
+  cfg.vehicle =
+      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
+  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  cfg.wheelset.model = model::WheelsetModel::kFull;
+  cfg.wheelset.modal = crh_modes();
+  model::VehicleTrackSystem sys(cfg);
+  std::vector<double> y(sys.size()), yp(sys.size());
+  sys.initial_guess(y, yp);
+  // Modal displacements of ~1 um at the rim and modal velocities on every wheelset.
+  for (int ws = 1; ws <= 4; ++ws)
+    for (int j = 0; j < sys.num_modes_per_wheelset(); ++j) {
+      const auto k = static_cast<std::size_t>(sys.modal_index(ws, j));
+      y[k] += 1e-6 * (j + 1) * (ws % 2 ? 1 : -1);
+      y[static_cast<std::size_t>(sys.num_q()) + k] += 1e-3 * (j + 1);
+    }
+  for (int c = 0; c < sys.num_contacts(); ++c) {
+    model::WheelContactState st;
+    REQUIRE(sys.contact_state(0.0, y, c, st));
+    REQUIRE(st.gap < -3e-5);  // the penetration scale of the tolerance below
+  }
+  const auto chk = model::check_jacobian(sys, 0.0, y, yp, 1e3, 2e-3, 1e-6);
+  INFO(chk.summary());
+  CHECK(chk.outside_count == 0);
+  // As for the rigid wheelsets (rigid_track_test.cpp): central FD with h = 1e-7, truncation
+  // ~1e-6, the model's forward step near the 60E1 section joint 8e-4: 2e-3.
+  const double err = test::jacobian_error(sys, 0.0, y, yp, 1e3, 1e-7);
+  INFO("max relative error (central FD, h = 1e-7) " << err);
+  CHECK(err < 2e-3);
 }
