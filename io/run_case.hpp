@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "io/input_file.hpp"
+#include "io/wheelset_file.hpp"
 #include "model/contact/creep_laws.hpp"
 #include "model/contact/geometry_track.hpp"
 #include "model/contact/hertz.hpp"
@@ -26,19 +28,25 @@ enum class TrackKind { kFiniteElement, kRigid };
 
 struct TrackSettings {
   TrackKind kind = TrackKind::kFiniteElement;
-  std::filesystem::path preset;  // FE: the track file (cases/tracks/*.toml)
-  model::TrackParams params;     // FE: the track with the case's overrides
-  double length = 0.0;           // m, rail length: FE (sleeper_count + 1) spacing; rigid: given
-  double end_zone = 0.0;         // m, absorbing zone at each end the vehicle must stay out of
+  std::filesystem::path preset;  // the track file (cases/tracks/*.toml) or empty (inline)
+  // The FE track with the case's overrides (FE, or rigid rails with an FE description).
+  model::TrackParams params;
+  double length = 0.0;    // m, rail length: FE (sleeper_count + 1) spacing; rigid: given
+  double end_zone = 0.0;  // m, absorbing zone at each end the vehicle must stay out of
+  // m, the FE end zone also on rigid rails derived from an FE description (default run.x_start)
+  double start_zone = 0.0;
+  int window_half_elements = 3;  // FE: rail elements each side of a contact in its node window
 };
 
 struct WheelsetSettings {
   int model = 1;           // 1 rigid, 2 umbrella, 3 bending, 4 both (paper §2.2)
   std::vector<int> modes;  // explicit 1-based mode numbers (overrides `model`), may be empty
-  std::filesystem::path modal_file;     // modal JSON (railflex modes / imported), or empty
-  std::filesystem::path geometry;       // wheelset FE file (built-in FE), or empty
+  std::filesystem::path modal_file;  // modal JSON (railflex modes / imported), absolute, or empty
+  std::filesystem::path geometry;    // the wheelset FE file [wheelset.fe] came from, or empty
+  std::optional<WheelsetCase> fe;    // [wheelset.fe]: the built-in FE description, or none
   std::optional<double> damping_ratio;  // overrides every mode's damping ratio
   double fmax = 0.0;                    // Hz, modes above are dropped (0: keep all)
+  bool spin = false;                    // spin perturbation DOF of each wheelset
   // Loaded when modal_file is given (and checked against the vehicle and contact geometry).
   std::optional<model::wheelset::WheelsetModalData> modal;
 };
@@ -53,14 +61,19 @@ struct ContactSettings {
   double friction = 0.3;
   double youngs_modulus = 2.1e11;  // Pa
   double poisson_ratio = 0.28;
+  bool tangential = true;            // false: normal contact only (no creep forces)
+  double second_point_gap = 1e-4;    // m, gap below which a candidate becomes an active point
+  model::FastsimParameters fastsim;  // contact.fastsim.* (creep = "fastsim")
+  model::PolachParameters polach;    // contact.polach.* (creep = "polach"); speed: run.speed
 };
 
 struct RunSettings {
-  double speed = 0.0;        // m/s, > 0
-  double t_end = 0.0;        // s
-  double x_start = 0.0;      // m, track position of the vehicle centre at t = 0
-  double transient = 0.0;    // s excluded from statistics
-  double sample_rate = 0.0;  // Hz
+  double speed = 0.0;                 // m/s, > 0
+  double t_end = 0.0;                 // s
+  double x_start = 0.0;               // m, track position of the vehicle centre at t = 0
+  double transient = 0.0;             // s excluded from statistics
+  double sample_rate = 0.0;           // Hz
+  double lateral_acceleration = 0.0;  // m/s^2, uniform lateral load on every body from t = 0
   // m: the irregularities fade in (raised cosine) over this length from the leading wheel's
   // start position, so that the start is the static equilibrium on the undisturbed track.
   double fade_in = 2.0;
@@ -92,7 +105,10 @@ struct RunCase {
   std::shared_ptr<model::IrregularitySum> irregularity;  // sum of [irregularity.*] (may be empty)
   RunSettings run;
   SolverSettings solver;
-  std::string resolved_toml;  // the case file with every override and the vehicle preset applied
+  // The self-contained case: every override, preset and default applied (docs/run.md,
+  // "Resolved case"); loading it gives this RunCase again.
+  std::string resolved_toml;
+  std::vector<InputFile> inputs;  // the case file, presets and data files, with their sha256
 };
 
 // Loads and checks a case; `overrides` are --set "key=value"; t_end (if given) replaces

@@ -2,10 +2,13 @@
 // is rejected before any simulation, naming the key and line.
 #include "io/run_case.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include "io/case_file.hpp"
 #include "io/modal_file.hpp"
 #include "model/common/errors.hpp"
 #include "solvers/integrator_factory.hpp"
@@ -153,6 +156,17 @@ TEST_CASE("run case: flexible wheelset needs modal data; mismatched interface re
       error_of(p, {"wheelset.model=4", "wheelset.modal_file=\"" + modal.string() + "\""});
   CHECK_THAT(e, Contains("interface"));
   CHECK_THAT(e, Contains("another wheelset"));
+
+  // Right contact points, but the axle boxes 0.2 m off the primary springs (y = +-1.0 m).
+  m.contact_left = {0.0, -0.7465, 0.43};
+  m.contact_right = {0.0, 0.7465, 0.43};
+  m.bearing_left = {0.0, -1.2, 0.0};
+  m.bearing_right = {0.0, 1.2, 0.0};
+  railflex::io::write_modal_file(modal, m);
+  const std::string eb =
+      error_of(p, {"wheelset.model=4", "wheelset.modal_file=\"" + modal.string() + "\""});
+  CHECK_THAT(eb, Contains("bearing interface"));
+  CHECK_THAT(eb, Contains("primary_semi_spacing") || Contains("semi_spacing"));
 }
 
 TEST_CASE("run case: solver.name takes every integrator; bad solver settings are named",
@@ -191,4 +205,82 @@ TEST_CASE("run case: solver.name takes every integrator; bad solver settings are
   const auto r = write("solver_step_ida.toml",
                        base_case() + "\n[solver]\nname = \"ida\"\nrtol = 1e-5\natol = 1e-8\n");
   CHECK_THAT(error_of(r, {"solver.step=1e-5"}), Contains("applies only to the fixed-step"));
+}
+
+TEST_CASE("run case: a bad preset value is reported with the preset's file and line", "[io][run]") {
+  // A copy of the CRH380A preset with a negative primary stiffness on a known line.
+  std::ifstream in(kSrc / "cases/vehicles/crh380a.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("kz = 1.176e6");
+  REQUIRE(at != std::string::npos);
+  const long line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
+  text.replace(at, 12, "kz = -1.0e6 ");
+  const fs::path preset = write("bad-vehicle.toml", text);
+  std::string c = base_case();
+  c.replace(c.find((kSrc / "cases/vehicles/crh380a.toml").string()),
+            (kSrc / "cases/vehicles/crh380a.toml").string().size(), preset.string());
+  const std::string e = error_of(write("bad-preset-case.toml", c));
+  CHECK_THAT(e, Contains(preset.string() + ":" + std::to_string(line)));
+  CHECK_THAT(e, Contains("vehicle.primary.kz"));
+  // The same key set by --set is reported as the option.
+  CHECK_THAT(error_of(write("ok2.toml", base_case()), {"vehicle.primary.kz=-2.0"}),
+             Contains("--set 'vehicle.primary.kz=-2.0'"));
+}
+
+TEST_CASE("run case: the resolved case loads to the same case", "[io][run]") {
+  // FE paper case (track, rail section, vehicle, geometry and wheelset presets): its resolved
+  // text, loaded from a directory with no presets, gives the same parameters and text.
+  const auto a = load_run_case(kSrc / "cases/paper/irr1-300-model4.toml", {"track.pad.kz=7e7"});
+  const fs::path p = write("resolved-alone.toml", a.resolved_toml);
+  const auto b = load_run_case(p);
+  CHECK(b.track.params.pad_vertical.k == 7e7);
+  CHECK(b.track.params.rail.name == a.track.params.rail.name);
+  CHECK(b.track.params.rail.i_vertical == a.track.params.rail.i_vertical);
+  CHECK(b.track.length == a.track.length);
+  CHECK(b.run.x_start == a.run.x_start);
+  CHECK(b.vehicle.primary.kz == a.vehicle.primary.kz);
+  CHECK(b.contact.geometry.flange_back == a.contact.geometry.flange_back);
+  REQUIRE(b.wheelset.fe);
+  CHECK(b.wheelset.fe->geometry.wheel.web_thickness == a.wheelset.fe->geometry.wheel.web_thickness);
+  CHECK(b.wheelset.fe->geometry.axle.size() == a.wheelset.fe->geometry.axle.size());
+  CHECK(railflex::io::CaseFile::parse(b.resolved_toml, "b").table() ==
+        railflex::io::CaseFile::parse(a.resolved_toml, "a").table());
+  // Inputs: the case, the vehicle, track, rail section, geometry and wheelset files.
+  CHECK(a.inputs.size() == 6);
+  CHECK(b.inputs.size() == 1);  // only itself
+}
+
+TEST_CASE("run case: model options are case keys with written-out defaults", "[io][run]") {
+  const auto p = write("options.toml", base_case());
+  const auto d = load_run_case(p);
+  // Defaults: those of model::SystemConfig (model/system/system_config.hpp).
+  CHECK(d.contact.tangential);
+  CHECK(d.contact.second_point_gap == 1e-4);
+  CHECK_FALSE(d.wheelset.spin);
+  CHECK(d.run.lateral_acceleration == 0.0);
+  const auto resolved = railflex::io::CaseFile::parse(d.resolved_toml, "r.toml");
+  CHECK(resolved.table().at_path("contact.second_point_gap").value<double>() == 1e-4);
+  CHECK(resolved.table().at_path("run.lateral_acceleration").value<double>() == 0.0);
+  // Law tables only where the law is used; the Polach speed follows run.speed (50 m/s here).
+  CHECK_FALSE(resolved.table().at_path("contact.polach"));
+  const auto c = load_run_case(
+      p, {"contact.creep=\"polach\"", "contact.polach.k_a=0.8", "contact.second_point_gap=2e-4",
+          "wheelset.spin=true", "run.lateral_acceleration=0.5"});
+  CHECK(c.contact.polach.k_a == 0.8);
+  CHECK(c.contact.polach.speed == 50.0);
+  CHECK(c.contact.second_point_gap == 2e-4);
+  CHECK(c.wheelset.spin);
+  CHECK(c.run.lateral_acceleration == 0.5);
+  const auto f = load_run_case(p, {"contact.creep=\"fastsim\"", "contact.fastsim.nx=10"});
+  CHECK(f.contact.fastsim.nx == 10);
+  CHECK(f.contact.fastsim.ny == 20);  // default (creep_laws.hpp)
+  // Bad values name their key.
+  CHECK_THAT(error_of(p, {"contact.second_point_gap=0"}), Contains("contact.second_point_gap"));
+  CHECK_THAT(error_of(p, {"contact.polach.k_s=2"}), Contains("contact.polach.k_s = 2"));
+  CHECK_THAT(error_of(p, {"contact.creep=\"fastsim\"", "contact.fastsim.ny=0.5"}),
+             Contains("contact.fastsim.ny"));
+  CHECK_THAT(error_of(p, {"contact.polach.kk=1"}), Contains("unknown key 'contact.polach.kk'"));
+  CHECK_THAT(
+      error_of(kSrc / "cases/paper/sleeper-300-model1.toml", {"track.window_half_elements=1"}),
+      Contains("track.window_half_elements = 1"));
 }
