@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("FF_RAIL"); e && std::string(e) == "60E1")
     c.rail_profile = model::rail_60e1(c.geometry.inclination);
   c.speed = 30.0;
+  // FF_RESERVE=0: frozen points reserve only their diagonal (ContactConfig).
+  if (const char* e = std::getenv("FF_RESERVE"); e && std::string(e) == "0")
+    c.contact.reserve_frozen_points = false;
   if (const char* e = std::getenv("FF_SPEED")) c.speed = std::atof(e);
   if (const char* e = std::getenv("FF_TANGENTIAL"); e && std::string(e) == "0")
     c.contact.tangential = false;

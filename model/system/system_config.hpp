@@ -61,6 +61,14 @@ struct ContactConfig {
   // becomes the wheel's second active point when its normal gap falls below this (h_on) and
   // leaves when its gap rises above twice this (h_off) [m]; > 0.
   double second_point_gap = 1e-4;
+  // Jacobian pattern of a frozen extra point: true reserves its full block (window coupling
+  // included), so a switch never changes the pattern; false reserves only its diagonal and a
+  // switch rebuilds the pattern (pattern_revision() + 1). Measured on the 60-sleeper FE
+  // flange case (docs/coupled-model.md): false shrinks the pattern by 16 % and the LU
+  // factors by 5 % at no measurable speed-up, and the extra symbolic analyses change KLU's
+  // pivoting, which the identification twin test (tests/cli/identify_test.cpp) sees as
+  // 74 instead of 34 simulations; hence true by default.
+  bool reserve_frozen_points = true;
 };
 
 struct SystemConfig {

@@ -555,13 +555,13 @@ void VehicleTrackSystem::Impl::build() {
   move_windows(0.0, true);
 }
 
-// Pattern: the linear part plus, per ACTIVE contact slot, the block of its wheelset rows and g
-// rows against its wheelset DOFs and contact parameters, and on the FE track the coupling of
-// that block to every rail DOF of the contact's window and the rail-rail blocks of the window's
+// Pattern: the linear part plus, per contact slot, the block of its wheelset rows and g rows
+// against its wheelset DOFs and contact parameters, and on the FE track the coupling of that
+// block to every rail DOF of the contact's window and the rail-rail blocks of the window's
 // elements (the contact couples v, w and roll of the two nodes of the element under it). A
-// frozen slot has only its diagonal (rows s - s_frozen = 0). So a switch changes the pattern:
-// sync_pattern() rebuilds it and bumps the revision (one symbolic analysis per switch, cheap
-// next to the fill the 16 reserved frozen blocks cost at every factorisation and solve).
+// frozen slot gets the same block (ContactConfig::reserve_frozen_points, the default: a switch
+// never changes the pattern) or only its diagonal (rows s - s_frozen = 0); then a switch
+// changes the pattern and sync_pattern() rebuilds it and bumps the revision.
 void VehicleTrackSystem::Impl::build_pattern() {
   std::vector<std::pair<Index, Index>> e;
   e.reserve(linear.size() + 4096);
@@ -569,7 +569,7 @@ void VehicleTrackSystem::Impl::build_pattern() {
   std::vector<int> wcols, wrows, wdofs;
   for (int c = 0; c < kSlots; ++c) {
     pattern_active[static_cast<std::size_t>(c)] = slot_active(c);
-    if (!slot_active(c)) {
+    if (!slot_active(c) && !cfg.contact.reserve_frozen_points) {
       for (int i = 0; i < 4; ++i) e.emplace_back(s0 + 4 * c + i, s0 + 4 * c + i);
       continue;
     }
@@ -635,6 +635,7 @@ bool VehicleTrackSystem::Impl::move_windows(double t, bool force) {
 }
 
 bool VehicleTrackSystem::Impl::sync_pattern() {
+  if (cfg.contact.reserve_frozen_points) return false;  // the pattern holds every slot
   bool same = true;
   for (int c = kContacts; c < kSlots && same; ++c)
     same = pattern_active[static_cast<std::size_t>(c)] == slot_active(c);
@@ -807,7 +808,7 @@ void VehicleTrackSystem::Impl::solve_static() {
     if (pass > 0 && !eval(y_static, r))
       throw ModelError("static equilibrium: contact evaluation failed (free rolling)");
     // Newton with an active-set update of the extra contact points after every step: a
-    // candidate closer than h_on becomes active (sync_pattern rebuilds the pattern).
+    // candidate closer than h_on becomes active (sync_pattern rebuilds the pattern if needed).
     for (; it < 80; ++it) {
       if (it > 0) {
         std::span<double> ys(y_static);

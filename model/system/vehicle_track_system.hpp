@@ -57,9 +57,10 @@ class VehicleTrackSystem final : public DaeSystem {
   bool jacobian(double t, std::span<const double> y, std::span<const double> yp, double cj,
                 std::span<double> values) override;
   // Moves the rail-node windows (FE track) so that each wheel stays inside its window; the
-  // pattern then changes (pattern_revision() + 1) every few metres of travel. The pattern
-  // holds the blocks of the active contact points only (a frozen point: its diagonal), so a
-  // contact switch (handle_event, initial_guess) changes it too (revision + 1).
+  // pattern then changes (pattern_revision() + 1) every few metres of travel. With
+  // ContactConfig::reserve_frozen_points = false the pattern holds the blocks of the active
+  // contact points only (a frozen point: its diagonal), so a contact switch (handle_event,
+  // initial_guess) changes it too (revision + 1).
   void prepare_jacobian(double t, std::span<const double> y) override;
   std::uint64_t pattern_revision() const override;
   int window_moves() const;       // number of window moves so far (statistics)

@@ -35,6 +35,8 @@ model::SystemConfig fe_flange_config(double a_y, double t_end) {
   cfg.rail_profile = model::rail_60e2(cfg.geometry.inclination);
   cfg.lateral_acceleration = a_y;
   cfg.start_position -= 0.5 * cfg.speed * t_end;
+  // Frozen points reserve only their diagonal: every switch changes the pattern (checked).
+  cfg.contact.reserve_frozen_points = false;
   return cfg;
 }
 
