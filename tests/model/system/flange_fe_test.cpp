@@ -162,7 +162,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   // Whole vehicle, lateral momentum (suspension forces are internal; the rails are outside):
   // sum of contact forces + load = sum m y''. IDA solves F_v = 0 to its Newton tolerance
   // and y'' comes from its interpolant at rtol 1e-5, with forces up to ~1e5 N at the
-  // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 165 N).
+  // flange impact: 1e-3 of the applied load (2.2e5 N) bounds it (measured 184 N).
   CHECK(momentum_error < 1e-3 * load_total);
   // Track, lateral (actio = reactio at every contact point: the rails receive exactly minus
   // the forces on the wheels): the same Newton and interpolation tolerance, 1e-3 of the load.
@@ -202,7 +202,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   INFO("Jacobian max relative error " << err);
   // 5e-3, as for the FE track at rest (fe_track_test.cpp): the loaded flange (26 kN) makes the
   // truncation of the model's forward-difference blocks (step 1e-8) the largest error:
-  // measured 1.1e-3 here (3.3e-3 in a 0.22 s run, the same with reference steps 1e-6, 1e-7
+  // measured 2.6e-3 here (3.3e-3 in a 0.22 s run, the same with reference steps 1e-6, 1e-7
   // and 3e-8). A
   // missing coupling (e.g. a flange point's rail window) gives O(1).
   CHECK(err < 5e-3);
@@ -275,7 +275,7 @@ TEST_CASE("FE track flange contact: quasi-static lateral load sharing as on rigi
   CHECK(fe.force > 5e3);  // the flanges carry load on the FE track too [N]
   // The right (flanging) wheels take the lateral load on both tracks (the balance: sum F_y =
   // load - inertia); the vehicle's remaining lateral acceleration over the window differs by
-  // a few % of the load between the two transients: 5 %. (Measured 154.8 vs 157.9 kN.) How
+  // a few % of the load between the two transients: 5 %. (Measured 154.9 vs 158.0 kN.) How
   // the wheel splits it between its points differs: on the FE track the flange (> 1 rad)
   // carries a third of the rigid-rail flange force, the rest passes through the other points
   // and creep (not analysed yet, docs/coupled-model.md).
