@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -25,6 +25,15 @@ model::wheelset::WheelsetModalData crh_modes() {
       0.04;  // coarse mesh: the test needs consistent shapes, not accuracy
   wc.options.fmax_hz = 500;
   return model::wheelset::compute_wheelset_modes(wc.geometry, wc.material, wc.options).data;
+}
+
+// The CRH380A-type vehicle on rigid rails at `speed` (the wheelset radius of its preset).
+model::SystemConfig crh_config(double speed) {
+  auto cfg = test::rigid_track_config(speed);
+  cfg.vehicle =
+      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
+  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  return cfg;
 }
 
 // Vertical harmonic irregularity under the leading wheelset: 0.5 m, 0.1 mm, faded in over 1 m.
@@ -54,10 +63,7 @@ std::vector<double> run(model::VehicleTrackSystem& sys, double t_end, int channe
 
 TEST_CASE("Model IV with modes pushed to very high frequency reproduces Model I",
           "[system][modes]") {
-  auto cfg = test::rigid_track_config(30.0);
-  cfg.vehicle =
-      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
-  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  auto cfg = crh_config(30.0);
   cfg.irregularity = bump();
   // The leading wheelset starts 0.5 m before the irregularity.
   cfg.start_position = -0.5 - model::Vehicle(cfg.vehicle).wheel_contact_point(1, 0).x();
@@ -155,10 +161,7 @@ TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is pass
   // longitudinal rim velocity). A rim velocity left out of the creepage while its creep force
   // still does work on the mode made the third bending mode (360 Hz) self-excite from a kick
   // of 1e-6 into a +-5 kN limit cycle; here a kick of each mode must decay.
-  auto cfg = test::rigid_track_config(83.333);
-  cfg.vehicle =
-      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
-  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  auto cfg = crh_config(83.333);
   cfg.wheelset.model = model::WheelsetModel::kFull;
   cfg.wheelset.modal = crh_modes();
   model::VehicleTrackSystem sys(cfg);
@@ -185,10 +188,7 @@ TEST_CASE("Model IV rolling on a perfect rigid track stays steady (creep is pass
 }
 
 TEST_CASE("Models II, III, IV and an explicit list retain the intended modes", "[system][modes]") {
-  auto cfg = test::rigid_track_config();
-  cfg.vehicle =
-      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
-  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  auto cfg = crh_config(83.333);
   cfg.wheelset.modal = crh_modes();
   int umbrella = 0, bending = 0;
   for (const auto& m : cfg.wheelset.modal->modes)
@@ -219,10 +219,7 @@ TEST_CASE("Models II, III, IV and an explicit list retain the intended modes", "
 
 TEST_CASE("Model IV Jacobian agrees with central differences, modal columns included",
           "[system][modes]") {
-  auto cfg = test::rigid_track_config(83.333);
-  cfg.vehicle =
-      io::load_vehicle_file(std::string(RAILFLEX_SOURCE_DIR) + "/cases/vehicles/crh380a.toml");
-  cfg.geometry.r0 = cfg.vehicle.wheel_radius;
+  auto cfg = crh_config(83.333);
   cfg.wheelset.model = model::WheelsetModel::kFull;
   cfg.wheelset.modal = crh_modes();
   model::VehicleTrackSystem sys(cfg);
