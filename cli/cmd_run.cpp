@@ -96,11 +96,16 @@ int run(const RunOptions& o) {
   if (!r.ok) {
     std::cerr << fmt::format("railflex run: solver failure at t = {:.9g} s ({}): {}\n", r.stats.t,
                              r.failure_flag, r.failure);
-    if (r.worst.index >= 0)
+    if (r.worst.index >= 0) {
+      // Worded by what picked the component (solvers::ErrorComponent::basis).
+      const char* what = r.worst.basis == "local_error"      ? "largest weighted local error"
+                         : r.worst.basis == "step_increment" ? "largest weighted step increment "
+                                                               "(IDA's local errors were all zero)"
+                                                             : "largest error weight";
       std::cerr << fmt::format(
-          "  largest weighted local error: unknown {} ({}), error weight "
-          "{:.3g}, estimated local error {:.3g}\n",
+          "  {}: unknown {} ({}), error weight {:.3g}, estimated local error {:.3g}\n", what,
           r.worst.index, r.worst.name, r.worst.weight, r.worst.local_error);
+    }
     std::cerr << fmt::format("  time histories up to t = {:.6g} s kept in {}; diagnostic in {}\n",
                              r.t_reached, (d.out_dir / "timeseries.csv.partial").string(),
                              (d.out_dir / "failure.json").string());
