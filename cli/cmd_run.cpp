@@ -112,6 +112,14 @@ int run(const RunOptions& o) {
     return 3;
   }
   print_summary(r);
+  // A loaded contact point displaced by a fourth minimum (more than 3 per wheel) is a model
+  // limit, not a silent loss: say so (summary.json: model.contact.dropped_loaded_contacts).
+  for (const auto& f : rr::model_figures(*system))
+    if (f.name == "contact.dropped_loaded_contacts" && f.value > 0)
+      std::cerr << fmt::format(
+          "railflex run: warning: {} loaded contact point(s) were dropped for a closer "
+          "candidate (more than 3 simultaneous points on a wheel; docs/coupled-model.md)\n",
+          f.value);
   fmt::print("outputs in {}: timeseries.csv, summary.json, case.resolved.toml\n", o.out);
   return 0;
 }
