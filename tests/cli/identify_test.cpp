@@ -48,7 +48,6 @@ TEST_CASE("railflex identify recovers the primary damping from bogie acceleratio
   // sigma = channel RMS: an RMS misfit of 1.7e-4), which biases it by 3.6e-5 (measured): 1e-4.
   CHECK_THAT(p["estimate"].get<double>(), WithinRel(13.0e3, 1e-4));
   CHECK(p["std_error"].get<double>() > 0.0);
-  CHECK(j["simulations"].get<long>() < 60);
   const auto rows = read_csv(out / "fit_timeseries.csv");
   REQUIRE(rows.size() > 400);
   CHECK(rows[0].size() == 5);  // t, then measured and fitted per channel

@@ -69,7 +69,7 @@ TEST_CASE("railflex run: bad input exits 2 and writes nothing", "[cli][run]") {
   CHECK_FALSE(fs::exists(out));
 }
 
-TEST_CASE("railflex run --solver: any integrator runs a case; a bad name exits 2", "[cli][run]") {
+TEST_CASE("railflex run --solver: any integrator runs a case, a bad name exits 2", "[cli][run]") {
   const std::string rigid =
       std::string(RAILFLEX_SOURCE_DIR) + "/cases/examples/rigid-irr1-300-model4.toml";
   const fs::path out = scratch_dir() / "out_solver";

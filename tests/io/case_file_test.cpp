@@ -42,7 +42,7 @@ TEST_CASE("case file: a missing key names the key and what was expected") {
   CHECK_THROWS_WITH(CaseFile::load("/nonexistent/x.toml"), Contains("file not found"));
 }
 
-TEST_CASE("case file: --set indexes array elements; bad forms are named", "[io][case]") {
+TEST_CASE("case file: --set indexes array elements, bad forms are named", "[io][case]") {
   auto f = CaseFile::parse(
       "[wheelset]\nmodes = [1, 2, 3]\n[[axle.segments]]\nradius = 0.1\n[[axle.segments]]\n"
       "radius = 0.2\n",
@@ -70,7 +70,7 @@ TEST_CASE("case file: --set indexes array elements; bad forms are named", "[io][
   CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[1]x=1"}), Contains("unexpected 'x'"));
 }
 
-TEST_CASE("case file: merged preset keys keep their file and line; defaults are written out",
+TEST_CASE("case file: merged preset keys keep their file and line, defaults are written out",
           "[io][case]") {
   auto f = CaseFile::parse("[track.pad]\nkz = 1.0e8\n", "case.toml");
   auto preset = CaseFile::parse("name = \"p\"\n[pad]\nkz = 6.5e7\ncz = 7.5e4\n", "preset.toml");

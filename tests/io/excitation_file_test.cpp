@@ -16,7 +16,7 @@ using railflex::InputError;
 using railflex::io::CaseFile;
 using railflex::io::read_case_irregularities;
 
-TEST_CASE("excitation section: harmonic + psd + measured are summed; --set works") {
+TEST_CASE("excitation section: harmonic + psd + measured are summed, --set works") {
   const auto dir = std::filesystem::temp_directory_path() / "railflex_exc_test";
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "m.csv")

@@ -130,7 +130,7 @@ TEST_CASE("run case: a track too short for t_end", "[io][run]") {
              Contains("too short"));
 }
 
-TEST_CASE("run case: flexible wheelset needs modal data; mismatched interface rejected",
+TEST_CASE("run case: flexible wheelset needs modal data, mismatched interface rejected",
           "[io][run]") {
   const auto p = write("flex.toml", base_case());
   CHECK_THAT(error_of(p, {"wheelset.model=4"}), Contains("wheelset.modal_file"));
@@ -169,7 +169,7 @@ TEST_CASE("run case: flexible wheelset needs modal data; mismatched interface re
   CHECK_THAT(eb, Contains("primary_semi_spacing") || Contains("semi_spacing"));
 }
 
-TEST_CASE("run case: solver.name takes every integrator; bad solver settings are named",
+TEST_CASE("run case: solver.name takes every integrator, bad solver settings are named",
           "[io][run]") {
   // io keeps its own list (it does not link solvers/): it must be the factory's, and the
   // fixed-step ones those whose traits say so.

@@ -23,7 +23,7 @@ TEST_CASE("sha256: FIPS 180-2 test vectors", "[io][sha256]") {
         "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST_CASE("sha256: a file hashes as its bytes; a missing file is an input error", "[io][sha256]") {
+TEST_CASE("sha256: a file hashes as its bytes, a missing file is an input error", "[io][sha256]") {
   const auto p = std::filesystem::temp_directory_path() / "sha256_test.bin";
   // 1,000,000 'a' written in a file larger than the 64 KiB read buffer.
   {

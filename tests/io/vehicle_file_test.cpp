@@ -60,7 +60,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 }  // namespace
 
-TEST_CASE("vehicle file: presets load; values equal the reference tables") {
+TEST_CASE("vehicle file: presets load, values equal the reference tables") {
   const auto m = load_vehicle_file(RAILFLEX_SOURCE_DIR "/cases/vehicles/manchester-benchmark.toml");
   CHECK(m.carbody.mass == 32000.0);  // reference §2
   CHECK(m.primary.kx == 31.391e6);   // 31 391 kN/m

@@ -240,7 +240,7 @@ TEST_CASE("PSD synthesis: one long realisation - sample variance and Welch spect
   }
 }
 
-TEST_CASE("PSD synthesis: slopes equal finite differences; rail combination rule") {
+TEST_CASE("PSD synthesis: slopes equal finite differences, rail combination rule") {
   PsdParams p;
   p.n_waves = 300;
   p.components = {Component::kVertical, Component::kAlignment, Component::kCrossLevel,
