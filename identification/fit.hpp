@@ -47,10 +47,13 @@ struct Observation {
 using Simulator =
     std::function<bool(std::span<const double> theta, std::vector<std::vector<double>>& predicted)>;
 
+// Stopping tolerances suit simulated costs: a simulation at rtol carries noise of that order,
+// and tighter tolerances only add iterations (measured on the FE twin experiment: 125-142
+// simulations with 1e-10 / 1e-8). 1e-6 in u is 1e-6 of theta, far below any std_error.
 struct FitOptions {
   int max_iterations = 30;
-  double function_tolerance = 1e-10;  // Ceres: relative cost decrease to stop
-  double parameter_tolerance = 1e-8;  // Ceres: relative step in u to stop
+  double function_tolerance = 1e-8;   // Ceres: relative cost decrease to stop
+  double parameter_tolerance = 1e-6;  // Ceres: relative step in u to stop
   double gradient_tolerance = 1e-12;
   double difference_step = 1e-3;  // central-difference step in u (0.1 % of theta)
   bool covariance = true;
