@@ -48,8 +48,8 @@ using Simulator =
     std::function<bool(std::span<const double> theta, std::vector<std::vector<double>>& predicted)>;
 
 // Stopping tolerances suit simulated costs: a simulation at rtol carries noise of that order,
-// and tighter tolerances only add iterations (measured on the FE twin experiment: 125-142
-// simulations with 1e-10 / 1e-8). 1e-6 in u is 1e-6 of theta, far below any std_error.
+// so tolerances far below it cannot be met meaningfully. 1e-6 in u is 1e-6 of theta, far below
+// any std_error.
 struct FitOptions {
   int max_iterations = 30;
   double function_tolerance = 1e-8;   // Ceres: relative cost decrease to stop
