@@ -12,18 +12,17 @@ namespace railflex::identification {
 
 namespace {
 
-// theta(u) and d theta / d u of the scaled optimisation variable (fit.hpp).
+// theta(u) and d theta / d u of the scaled optimisation variable (fit.hpp); validate() ensures
+// theta0 > 0 for log scaling and theta0 != 0 otherwise.
 struct Scaling {
   double theta0 = 1.0;
   bool log = true;
   double theta(double u) const {
-    return log ? theta0 * std::exp(u) : theta0 + std::max(std::abs(theta0), 1e-300) * u;
+    return log ? theta0 * std::exp(u) : theta0 + std::abs(theta0) * u;
   }
-  double dtheta(double u) const {
-    return log ? theta0 * std::exp(u) : std::max(std::abs(theta0), 1e-300);
-  }
+  double dtheta(double u) const { return log ? theta0 * std::exp(u) : std::abs(theta0); }
   double u(double theta) const {
-    return log ? std::log(theta / theta0) : (theta - theta0) / std::max(std::abs(theta0), 1e-300);
+    return log ? std::log(theta / theta0) : (theta - theta0) / std::abs(theta0);
   }
 };
 

@@ -34,7 +34,7 @@ struct ReducedKlu::Impl {
   std::vector<Index> diag_k, minus_k;  // positions of (i, i) and (i, m + i), i < m
   double inv_cj = 0.0;                 // 1 / cj of the last setup
   double cj_pivots = 0.0;              // cj at the last factorisation with pivoting
-  long pivoting_factorisations = 0, refactorisations = 0;
+  long pivoting_factorisations = 0;
 
   ~Impl() { free_factors(); }
   void free_factors() {
@@ -52,7 +52,6 @@ struct ReducedKlu::Impl {
   int factorise(double cj) {
     const double ratio = cj_pivots > 0.0 ? cj / cj_pivots : 0.0;
     if (numeric && ratio > 0.5 && ratio < 2.0) {
-      ++refactorisations;
       if (klu_l_refactor(r_col.data(), r_row.data(), r_val.data(), symbolic, numeric, &common) &&
           klu_l_rcond(symbolic, numeric, &common) && common.rcond > kMinRcond)
         return SUNLS_SUCCESS;
@@ -149,7 +148,6 @@ long ReducedKlu::factor_nnz() const {
   return num ? static_cast<long>(num->lnz + num->unz + num->nzoff) : 0;
 }
 long ReducedKlu::pivoting_factorisations() const { return impl_->pivoting_factorisations; }
-long ReducedKlu::refactorisations() const { return impl_->refactorisations; }
 
 bool ReducedKlu::has_layout(const model::SparsityPattern& p, std::size_t m_in) {
   const auto m = static_cast<Index>(m_in);

@@ -49,7 +49,6 @@ class ReducedKlu {
   long reduced_nnz() const;  // non-zeros of R
   long factor_nnz() const;   // non-zeros of KLU's L + U (+ off-diagonal blocks), after a setup
   long pivoting_factorisations() const;  // fresh factorisations (pivots chosen anew)
-  long refactorisations() const;         // attempts to reuse the last pivots
 
   struct Impl;  // public so the C callbacks in reduced_klu.cpp can reach it
 
