@@ -3,14 +3,39 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
+#include <mutex>
+#include <regex>
 
+#include "io/case_file.hpp"
+#include "io/case_keys.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
+#include "model/system/vehicle_track_system.hpp"
 #include "run/system_factory.hpp"
 #include "solvers/integrator_factory.hpp"
 
 namespace railflex::identification {
+
+std::string parameter_case_key(const std::string& name) {
+  static const std::regex mode_index(R"(^wheelset\.mode\[(\d+)\]\.)");
+  return std::regex_replace(name, mode_index, "wheelset.mode.$1.");
+}
+
+void check_parameter_key(const std::string& name) {
+  const std::string key = parameter_case_key(name);
+  const std::string notation = io::CaseFile().table_key(key);  // "<name>", "[]" forms
+  const io::CaseKey* k = io::find_case_key(notation);
+  if (!k)
+    throw InputError(fmt::format(
+        "--param {}: unknown case key (the keys are listed in docs/case-keys.md, `railflex keys`)",
+        name));
+  if (k->kind != io::KeyKind::kNumber)
+    throw InputError(
+        fmt::format("--param {}: the case key {} is not a real number ({}), it cannot be fitted",
+                    name, notation, io::expected_form(*k)));
+}
 
 struct CaseSimulator::Impl {
   CaseSimulatorSpec spec;
@@ -19,26 +44,38 @@ struct CaseSimulator::Impl {
   // For observation k, sample i: index in `times`.
   std::vector<std::vector<std::size_t>> slot;
   double t_end = 0.0;
-  mutable long runs = 0;
+  double rtol = 0.0, atol = 0.0, atol_velocity = 0.0;
+  // The wheelset modes of the built-in FE, computed once when no fitted parameter changes the
+  // wheelset FE (they depend on wheelset.fe.* and wheelset.fmax only).
+  std::optional<model::wheelset::WheelsetModalData> modes;
+  mutable std::atomic<long> runs{0};
+  mutable std::mutex failure_mutex;
   mutable std::string last_failure;
 
   std::vector<std::string> overrides(std::span<const double> theta) const {
     // The run's statistics window plays no part in a fit (and may exceed the fitted span).
     std::vector<std::string> sets{"run.transient=0"};
+    if (spec.rtol) sets.push_back(fmt::format("solver.rtol={:.17g}", *spec.rtol));
+    if (spec.atol) sets.push_back(fmt::format("solver.atol={:.17g}", *spec.atol));
     sets.insert(sets.end(), spec.sets.begin(), spec.sets.end());
     for (std::size_t j = 0; j < theta.size(); ++j)
-      sets.push_back(fmt::format("{}={:.17g}", spec.parameter_names[j], theta[j]));
+      sets.push_back(
+          fmt::format("{}={:.17g}", parameter_case_key(spec.parameter_names[j]), theta[j]));
     return sets;
   }
 
   io::RunCase load(std::span<const double> theta) const {
-    auto c = io::load_run_case(spec.case_file, overrides(theta), t_end);
-    if (spec.rtol) {
-      c.solver.atol *= *spec.rtol / c.solver.rtol;
-      if (c.solver.atol_velocity > 0.0) c.solver.atol_velocity *= *spec.rtol / c.solver.rtol;
-      c.solver.rtol = *spec.rtol;
+    return io::load_run_case(spec.case_file, overrides(theta), t_end);
+  }
+
+  model::SystemConfig config(const io::RunCase& c) const {
+    if (modes && c.system.wheelset.model != model::WheelsetModel::kRigid &&
+        !c.system.wheelset.modal) {
+      model::SystemConfig s = c.system;
+      s.wheelset.modal = *modes;
+      return s;
     }
-    return c;
+    return run::system_config(c);
   }
 
   // Column of each observed channel among the system's outputs ("name [unit]").
@@ -61,7 +98,8 @@ struct CaseSimulator::Impl {
   // Runs the case; fills predicted[k][i]. Throws on model/solver failure.
   void simulate(const io::RunCase& c, std::vector<std::vector<double>>& predicted) const {
     ++runs;
-    auto system = run::for_integrator(run::make_system(c), c.solver.name);
+    auto system =
+        run::for_integrator(std::make_unique<model::VehicleTrackSystem>(config(c)), c.solver.name);
     auto integrator =
         solvers::make_integrator(c.solver.name, run::integrator_options(c.solver, *system));
     const auto names = system->output_names();
@@ -89,6 +127,14 @@ struct CaseSimulator::Impl {
   }
 };
 
+namespace {
+bool changes_wheelset_fe(const std::string& key) {
+  return key.rfind("wheelset.fe", 0) == 0 || key == "wheelset.fmax" || key == "wheelset.geometry" ||
+         key == "wheelset.model" || key.rfind("vehicle.wheelset", 0) == 0 ||
+         key.rfind("contact.", 0) == 0;
+}
+}  // namespace
+
 CaseSimulator::CaseSimulator(CaseSimulatorSpec spec, std::span<const double> initial,
                              const std::vector<Observation>& observations)
     : impl_(new Impl) {
@@ -115,7 +161,16 @@ CaseSimulator::CaseSimulator(CaseSimulatorSpec spec, std::span<const double> ini
                     d.times.front()));
   // Check the keys (InputError from the case loader) and the channels once, before any fit.
   const auto c = d.load(initial);
-  d.columns(run::make_system(c)->output_names());
+  d.rtol = c.solver.rtol;
+  d.atol = c.solver.atol;
+  d.atol_velocity =
+      c.solver.atol_velocity > 0.0 ? c.solver.atol_velocity : c.solver.atol * 2.0 * M_PI * 1000.0;
+  const bool cache = std::none_of(d.spec.parameter_names.begin(), d.spec.parameter_names.end(),
+                                  [](const std::string& n) { return changes_wheelset_fe(n); });
+  const auto config = run::system_config(c);
+  if (cache && config.wheelset.model != model::WheelsetModel::kRigid && !c.system.wheelset.modal)
+    d.modes = config.wheelset.modal;
+  d.columns(model::VehicleTrackSystem(config).output_names());
 }
 
 CaseSimulator::~CaseSimulator() = default;
@@ -133,12 +188,16 @@ bool CaseSimulator::operator()(std::span<const double> theta,
     return true;
   } catch (const std::exception& e) {
     // Rejected values (InputError) or a failed run (ModelError, IntegrationError).
+    const std::lock_guard lock(impl_->failure_mutex);
     impl_->last_failure = failure_kind(std::current_exception()) + ": " + e.what();
     return false;
   }
 }
 
-const std::string& CaseSimulator::last_failure() const { return impl_->last_failure; }
+std::string CaseSimulator::last_failure() const {
+  const std::lock_guard lock(impl_->failure_mutex);
+  return impl_->last_failure;
+}
 
 Simulator CaseSimulator::simulator() const {
   return [this](std::span<const double> theta, std::vector<std::vector<double>>& out) {
@@ -154,7 +213,11 @@ std::vector<std::string> CaseSimulator::overrides(std::span<const double> theta)
 std::string CaseSimulator::resolved_case(std::span<const double> theta) const {
   return impl_->load(theta).resolved_toml;
 }
+double CaseSimulator::rtol() const { return impl_->rtol; }
+double CaseSimulator::atol() const { return impl_->atol; }
+double CaseSimulator::atol_velocity() const { return impl_->atol_velocity; }
 double CaseSimulator::t_end() const { return impl_->t_end; }
 long CaseSimulator::runs() const { return impl_->runs; }
+const CaseSimulatorSpec& CaseSimulator::spec() const { return impl_->spec; }
 
 }  // namespace railflex::identification

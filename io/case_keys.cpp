@@ -478,6 +478,16 @@ void wheelset_keys(Table& t) {
          "wheelset FE file (cases/wheelsets/*.toml) merged into [wheelset.fe]");
   t.number("wheelset.damping_ratio", "1", optional("each mode's own damping ratio"),
            closed_open(0, 1), "modal damping ratio of every mode");
+  t.table("wheelset.mode", optional("the modal data's frequencies and damping"),
+          "per-mode overrides, one table per 1-based mode number of the modal data "
+          "([wheelset.mode.3]; identify also takes wheelset.mode[3].frequency_hz)",
+          KeyKind::kTableMap);
+  t.table("wheelset.mode.<name>", optional(), "overrides of the mode numbered <name>");
+  t.number("wheelset.mode.<name>.frequency_hz", "Hz", optional("the modal data's frequency"), gt(0),
+           "natural frequency: the modal stiffness scaled by (f / f_0)^2, shape and mass kept");
+  t.number("wheelset.mode.<name>.damping_ratio", "1",
+           optional("wheelset.damping_ratio, else the modal data's"), closed_open(0, 1),
+           "modal damping ratio of this mode");
   t.number("wheelset.fmax", "Hz", def(sc.wheelset.max_frequency_hz), ge(0),
            "mode cut-off: the run keeps the modes up to this frequency and the built-in FE "
            "solves up to it; 0 = no cut-off (a modal file's modes all, the FE's up to "

@@ -248,6 +248,29 @@ void read_creep_parameters(CaseFile& file, model::SystemConfig& s) {
                     p.t->where("k_s"), q.k_s, q.k_a));
 }
 
+// [wheelset.mode.N]: frequency and damping overrides of mode N (1-based); whether the model
+// keeps mode N is checked where the modes are selected (model/system/wheelset_modes.cpp).
+void read_mode_overrides(const CaseTable& wheelset, model::WheelsetConfig& w) {
+  const auto modes = wheelset.optional_table("mode");
+  if (!modes) return;
+  for (const auto& [key, node] : modes->raw()) {
+    const std::string name(key.str());
+    char* end = nullptr;
+    const long number = std::strtol(name.c_str(), &end, 10);
+    if (!node.is_table() || name.empty() || *end != '\0' || number < 1)
+      throw InputError(fmt::format(
+          "{}: '{}' must be a table [wheelset.mode.N] with N a 1-based mode number, e.g. "
+          "wheelset.mode.3.frequency_hz = 520",
+          modes->where(name), modes->full_key(name)));
+    const CaseTable m = modes->table(name);
+    model::WheelsetConfig::ModeOverride o;
+    o.mode = static_cast<int>(number) - 1;
+    o.frequency_hz = m.find<double>("frequency_hz");
+    o.damping_ratio = m.find<double>("damping_ratio");
+    w.mode_overrides.push_back(o);
+  }
+}
+
 void read_wheelset(CaseFile& file, const fs::path& base, RunCase& c) {
   const CaseTable t = file.ensure_table("wheelset");
   model::WheelsetConfig& w = c.system.wheelset;
@@ -297,6 +320,7 @@ void read_wheelset(CaseFile& file, const fs::path& base, RunCase& c) {
     w.max_frequency_hz = fmax;
   }
   if (!c.modal_file.empty()) w.modal = read_modal_file(c.modal_file);
+  read_mode_overrides(t, w);
 }
 
 }  // namespace

@@ -38,6 +38,14 @@ struct WheelsetConfig {
   // Upper bound of the selected modes' frequencies [Hz] (modes above are dropped); <= 0: none.
   // From a case: wheelset.fmax, the cut-off that the built-in FE's solve also uses.
   double max_frequency_hz = 0.0;
+  // Per-mode overrides of the modal data (a case's [wheelset.mode.N] tables, N 1-based): the
+  // mode's frequency (its modal stiffness m omega^2 scaled by (f / f_0)^2; the shape and the
+  // modal mass stay) and its damping ratio (before damping_ratio, which applies to the others).
+  struct ModeOverride {
+    int mode = 0;  // index into modal->modes (0-based)
+    std::optional<double> frequency_hz, damping_ratio;
+  };
+  std::vector<ModeOverride> mode_overrides;
 };
 
 enum class TrackKind { kRigid, kFlexible };

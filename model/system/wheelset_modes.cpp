@@ -1,5 +1,8 @@
 #include "model/system/wheelset_modes.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "model/common/errors.hpp"
@@ -39,6 +42,17 @@ SelectedModes select_modes(const WheelsetConfig& w) {
     s.mass.push_back(m.modal_mass);
     s.omega.push_back(2 * M_PI * m.frequency_hz);
     s.zeta.push_back(w.damping_ratio >= 0 ? w.damping_ratio : m.damping_ratio);
+  }
+  for (const auto& o : w.mode_overrides) {
+    const auto it = std::find(s.ids.begin(), s.ids.end(), o.mode);
+    if (it == s.ids.end())
+      throw InputError(fmt::format(
+          "wheelset.mode.{}: mode {} of the modal data is not among the modes the wheelset "
+          "model keeps (wheelset.model, wheelset.modes, wheelset.fmax)",
+          o.mode + 1, o.mode + 1));
+    const auto j = static_cast<std::size_t>(it - s.ids.begin());
+    if (o.frequency_hz) s.omega[j] = 2 * M_PI * *o.frequency_hz;
+    if (o.damping_ratio) s.zeta[j] = *o.damping_ratio;
   }
   return s;
 }

@@ -19,7 +19,9 @@ struct SelectedModes {
   }
 };
 
-// Throws InputError when a flexible model keeps no mode of the modal data.
+// The per-mode overrides (WheelsetConfig::mode_overrides) replace omega and zeta of their mode.
+// Throws InputError when a flexible model keeps no mode of the modal data, or an override names
+// a mode the model does not keep.
 SelectedModes select_modes(const WheelsetConfig& config);
 
 }  // namespace railflex::model

@@ -56,11 +56,20 @@ TEST_CASE("railflex identify recovers the primary damping from bogie acceleratio
   CHECK(j["fitted_simulation_failure"].is_null());
   const auto rows = read_csv(out / "fit_timeseries.csv");
   REQUIRE(rows.size() > 400);
-  CHECK(rows[0].size() == 5);  // t, then measured and fitted per channel
+  CHECK(rows[0].size() == 6);  // experiment, t, then measured and fitted per channel
+  // The iterations' costs, the identifiability and the solver-error check are reported.
+  CHECK(j["cost_history"].size() == j["iterations"].get<std::size_t>() + 1);
+  CHECK(j["identifiability"]["singular_values"].size() == 1);
+  CHECK(j["solver_check"]["done"].get<bool>());
+  CHECK(j["solver_check"]["rtol"].get<double>() == 1e-9);
   std::ifstream rc(out / "case.resolved.toml");
   std::stringstream ss;
   ss << rc.rdbuf();
   CHECK_THAT(ss.str(), Contains("cz = 1300"));  // the estimate, written into the case
+  // The tolerances the simulations used, exactly (--rtol 1e-8, --atol default 1e-10).
+  CHECK_THAT(ss.str(), Contains("rtol = 1e-08") && Contains("atol = 1e-10"));
+  CHECK(j["rtol"].get<double>() == 1e-8);
+  CHECK(j["atol"].get<double>() == 1e-10);
 }
 
 TEST_CASE("railflex identify rejects bad input before fitting") {
@@ -78,4 +87,37 @@ TEST_CASE("railflex identify rejects bad input before fitting") {
   r = run_cli(base + "--channel bogie1_acc_z --param vehicle.primary.cz=9e3:1e4:2e4");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("outside"));
+  // Each of the following fails in well under a second: before any simulation.
+  const std::string cz = "--channel bogie1_acc_z --param vehicle.primary.cz=9e3 ";
+  r = run_cli(base + "--channel bogie1_acc_z --param contact.creep=1");  // a choice key
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("contact.creep") && Contains("not a real number"));
+  r = run_cli(base + "--channel bogie1_acc_z --param solver.max_order=3");  // an integer key
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("not a real number"));
+  r = run_cli(base + cz + "--param vehicle.primary.cz=1e4");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("twice"));
+  r = run_cli(base + cz + "--sigma 0");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--sigma"));
+  r = run_cli(base + cz + "--sigma -1");
+  CHECK(r.code == 2);
+  r = run_cli(base + cz + "--max-iterations 0");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--max-iterations"));
+  r = run_cli(base + cz + "--jobs 0");
+  CHECK(r.code == 2);
+  r = run_cli(base + cz + "--prior vehicle.primary.kz=1e6:0.3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("not a fitted parameter"));
+  // A NaN in the record.
+  const auto nan_file = scratch_file("identify_nan.csv");
+  {
+    std::ofstream f(nan_file);
+    f << "t,bogie1_acc_z\n0.01,0.1\n0.02,nan\n0.03,0.2\n";
+  }
+  r = run_cli("identify " + kCase + " --measured " + nan_file.string() + " " + cz);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("identify_nan.csv") && Contains("not a finite value"));
 }

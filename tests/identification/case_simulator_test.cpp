@@ -100,7 +100,9 @@ TEST_CASE("twin experiment: the rail-pad stiffness is recovered from axle-box ac
   for (std::size_t i = 0; i < truth[0].size(); ++i) obs[0].values[i] = truth[0][i] + noise(rng);
   obs[0].sigma = sigma;
   const id::CaseSimulator fit_sim(spec(), std::span<const double>(&kz_true, 1), obs);
-  const auto r = id::fit({{"track.pad.kz", 5.0e7, 1e7, 3e8, true}}, obs, fit_sim.simulator());
+  id::FitParameter pad;
+  pad.name = "track.pad.kz", pad.initial = 5.0e7, pad.lower = 1e7, pad.upper = 3e8;
+  const auto r = id::fit({pad}, obs, fit_sim.simulator());
   INFO(r.termination << "; estimate " << r.estimate[0] << " +- " << r.std_error[0] << ", "
                      << r.simulations << " simulations, " << r.wall_s << " s, chi2 "
                      << r.reduced_chi2);

@@ -187,6 +187,10 @@ TEST_CASE("case keys: the readers read exactly the keys of the table", "[io][key
       << (kSrc / "cases/geometry/crh.toml").string() << "\"\n[wheelset]\nmodel = 3\nmodal_file = \""
       << modal.string() << "\"\n[run]\nspeed = 50.0\nt_end = 0.5\nsample_rate = 1000.0\n";
   add(railflex::io::load_run_case(modal_case).keys_read);
+  // Per-mode overrides.
+  add(railflex::io::load_run_case(
+          modal_case, {"wheelset.mode.1.frequency_hz=130", "wheelset.mode.1.damping_ratio=0.02"})
+          .keys_read);
   // The irregularity part files (every type and spectrum family).
   for (const auto& e : fs::directory_iterator(kSrc / "cases/irregularities"))
     if (e.path().extension() == ".toml") {
