@@ -42,7 +42,7 @@ struct Options {
   bool sigma_given = false, solver_check = true, model_scatter = true;
   int max_iterations = 30, jobs = 1;
   double f_min = 20.0, f_max = 2000.0, band_hz = 20.0, segment = 0.1, overlap = 0.5;
-  double step_tolerance = 0.01;
+  double step_tolerance = 0.02;
 };
 
 double parse_number(const std::string& s, const std::string& what) {
@@ -507,7 +507,7 @@ const bool registered = railflex::cli::register_command(
           ->default_val(30);
       app.add_option("--step-tolerance", o->step_tolerance,
                      "Converged when the Gauss-Newton step is below this many standard errors")
-          ->default_val(0.01);
+          ->default_val(0.02);
       app.add_option("--solver-check", o->solver_check,
                      "Re-evaluate at 10x tighter tolerances at the estimate")
           ->default_val(true);

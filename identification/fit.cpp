@@ -350,14 +350,22 @@ class Monitor final : public ceres::IterationCallback {
     if (o_.progress)
       o_.progress({s.iteration, s.cost, result_.simulations, step_sigma, elapsed, eta,
                    s.step_is_successful});
-    if (std::isfinite(step_sigma) && step_sigma < o_.step_tolerance_sigma) {
+    const bool converged = std::isfinite(step_sigma) && step_sigma < o_.step_tolerance_sigma;
+    // A rejected step that the quadratic model expected to gain only 1/2 (10 tol)^2 of cost: the
+    // simulations' noise in the cost exceeds what is left to gain.
+    const bool noise_limited = s.iteration > 0 && !s.step_is_successful &&
+                               std::isfinite(step_sigma) &&
+                               step_sigma < 10.0 * o_.step_tolerance_sigma;
+    if (converged || noise_limited) {
       converged_ = true;
+      noise_limited_ = !converged;
       final_step_sigma_ = step_sigma;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return ceres::SOLVER_CONTINUE;
   }
   bool converged() const { return converged_; }
+  bool noise_limited() const { return noise_limited_; }
   double final_step_sigma() const { return final_step_sigma_; }
 
  private:
@@ -387,7 +395,7 @@ class Monitor final : public ceres::IterationCallback {
   const FitOptions& o_;
   FitResult& result_;
   Clock::time_point t0_;
-  bool converged_ = false;
+  bool converged_ = false, noise_limited_ = false;
   double final_step_sigma_ = 0.0;
   double last_step_sigma_ = std::numeric_limits<double>::quiet_NaN();
 };
@@ -500,6 +508,9 @@ FitResult fit(const std::vector<FitParameter>& parameters, const ResidualModel& 
   so.num_threads = 1;  // deterministic
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = true;  // the monitor reads u
+  // No projected line search with bounds (Ceres >= 2.1 does one when this is > 0): each of its
+  // points would cost a Jacobian, i.e. 2p + 1 simulations.
+  so.max_num_line_search_step_size_iterations = 0;
   Monitor monitor(eval, u.data(), options, result, wall0);
   so.callbacks.push_back(&monitor);
   ceres::Solver::Summary summary;
@@ -518,9 +529,12 @@ FitResult fit(const std::vector<FitParameter>& parameters, const ResidualModel& 
   result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   if (monitor.converged()) {
     result.converged = true;
-    result.termination =
-        fmt::format("converged: the Gauss-Newton step is {:.2g} standard errors (tolerance {:.2g})",
-                    monitor.final_step_sigma(), options.step_tolerance_sigma);
+    result.termination = fmt::format(
+        "converged: the Gauss-Newton step is {:.2g} standard errors (tolerance {:.2g}){}",
+        monitor.final_step_sigma(), options.step_tolerance_sigma,
+        monitor.noise_limited()
+            ? "; a step was rejected: the simulations' noise in the cost exceeds the gain left"
+            : "");
   } else {
     result.converged = summary.termination_type == ceres::CONVERGENCE;
     result.termination = summary.message;

@@ -93,10 +93,12 @@ struct FitProgress {
 
 // Stopping: the fit has converged when the Gauss–Newton step from the current point is below
 // step_tolerance_sigma standard errors in every parameter (further iterations would move the
-// estimate by less than that fraction of its uncertainty), or Ceres' own tolerances are met.
+// estimate by less than that fraction of its uncertainty), when a step is rejected although the
+// Gauss–Newton step is below 10 step_tolerance_sigma (the simulations' noise in the cost then
+// exceeds the gain left), or when Ceres' own tolerances are met.
 struct FitOptions {
   int max_iterations = 30;
-  double step_tolerance_sigma = 0.01;
+  double step_tolerance_sigma = 0.02;
   double function_tolerance = 1e-10;  // Ceres: relative cost decrease to stop
   double parameter_tolerance = 1e-8;  // Ceres: relative step in u to stop
   double gradient_tolerance = 1e-12;

@@ -13,8 +13,14 @@
 namespace railflex::identification {
 
 namespace {
-// Hann bins over which the window's equivalent noise bandwidth spreads (Harris 1978, Table 1).
-constexpr double kHannEnbwBins = 1.5;
+// Independent bins in a band of n adjacent Hann-windowed bins: the squared correlations of
+// neighbouring bins' powers are |c_1|^2 = (2/3)^2 and |c_2|^2 = (1/6)^2 (c_j: the window's
+// squared-magnitude spectrum at lag j over its value at 0, for w^2 = 3/8 - cos/2 + cos2/8), so
+// var(mean) = var(bin) [n + 2 (n-1) 4/9 + 2 (n-2) / 36] / n^2.
+double independent_bins(double n) {
+  const double lag2 = n > 2 ? 2.0 * (n - 2) / 36.0 : 0.0;
+  return n * n / (n + 2.0 * (n - 1) * 4.0 / 9.0 + lag2);
+}
 }  // namespace
 
 Psd welch_psd(std::span<const double> x, double fs, const WelchSettings& s) {
@@ -106,7 +112,7 @@ std::vector<Band> make_bands(const Psd& psd, BandKind kind, double f_min, double
     b.k1 = std::min(psd.frequency.size(), static_cast<std::size_t>(std::ceil(hi / psd.df - 1e-9)));
     if (b.k1 <= b.k0) continue;
     const double n = static_cast<double>(b.k1 - b.k0);
-    b.dof = nu_bin * std::max(1.0, n / kHannEnbwBins);
+    b.dof = nu_bin * independent_bins(n);
     bands.push_back(b);
   }
   if (bands.empty())

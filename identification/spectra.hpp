@@ -10,8 +10,9 @@
 //   var P / S^2 = (1/K) [1 + 2 sum_{j=1}^{K-1} (1 - j/K) rho(j)^2] = 1 / K_eff,
 // rho(j) = sum_i w_i w_{i + j hop} / sum_i w_i^2 (0.167 at one hop of 50 % overlap, Harris,
 // Proc. IEEE 66 (1978) 51, Table 1). P / S is then taken as chi^2_nu / nu with nu = 2 K_eff
-// per bin; a band of n bins has nu = 2 K_eff max(1, n / 1.5) (1.5 bins: the Hann window's
-// equivalent noise bandwidth, over which neighbouring bins are correlated). For such a variable
+// per bin; a band of n adjacent bins has nu = 2 K_eff n_ind with n_ind = n^2 / (n + 2 (n-1) 4/9
+// + 2 (n-2) / 36) independent bins (the Hann window correlates the powers of neighbouring
+// bins by (2/3)^2 and (1/6)^2; n_ind -> n / 1.94). For such a variable
 // var(ln P) = psi_1(nu / 2) (trigamma; Bendat & Piersol, Random Data, 4th ed. 2010, sec. 8.5.4
 // for the chi-square model), the standard deviation of a log-spectral residual.
 //

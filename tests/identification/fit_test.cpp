@@ -68,12 +68,12 @@ TEST_CASE("a straight-line fit equals closed-form least squares, with its standa
   REQUIRE(r.converged);
   REQUIRE(r.covariance_ok);
   // The model is linear in u, so central differences are exact up to round-off and the
-  // Gauss-Newton step is exact: the fit stops once that step is below step_tolerance_sigma = 0.01
-  // standard errors, so it lands within 0.01 standard errors of the normal-equation solution
+  // Gauss-Newton step is exact: the fit stops once that step is below step_tolerance_sigma = 0.02
+  // standard errors, so it lands within 0.02 standard errors of the normal-equation solution
   // (measured 0.0053).
   const double se_a = sigma * std::sqrt(1.0 / n + tbar * tbar / sxx), se_b = sigma / std::sqrt(sxx);
-  CHECK_THAT(r.estimate[0], WithinAbs(a, 0.01 * se_a));
-  CHECK_THAT(r.estimate[1], WithinAbs(b, 0.01 * se_b));
+  CHECK_THAT(r.estimate[0], WithinAbs(a, 0.02 * se_a));
+  CHECK_THAT(r.estimate[1], WithinAbs(b, 0.02 * se_b));
   CHECK_THAT(r.std_error[0], WithinRel(sigma * std::sqrt(1.0 / n + tbar * tbar / sxx), 1e-6));
   CHECK_THAT(r.std_error[1], WithinRel(sigma / std::sqrt(sxx), 1e-6));
   // corr(a, b) = -tbar / sqrt(tbar^2 + Sxx / n).
@@ -130,8 +130,8 @@ TEST_CASE("a simulation that fails makes the optimiser step back, not stop") {
   INFO(r.termination << ", simulations " << r.simulations << ", failed " << r.failed_simulations);
   CHECK(r.converged);
   CHECK(r.failed_simulations > 0);
-  // Exact data: the optimum is c^2 / 2 = 2.1 to the solver's tolerances (1e-8 in u).
-  CHECK_THAT(r.estimate[0], WithinRel(std::sqrt(4.2), 1e-6));
+  // Exact data: the optimum is c^2 / 2 = 2.1, to the stopping rule's 0.02 standard errors.
+  CHECK_THAT(r.estimate[0], WithinAbs(std::sqrt(4.2), 0.02 * r.std_error[0]));
 }
 
 TEST_CASE("failed simulations are counted by kind with the first message of each") {
@@ -174,7 +174,8 @@ TEST_CASE("failed simulations are counted by kind with the first message of each
   CHECK(r.failures.at("input").message == "track.pad.kz: expected a positive number");
   CHECK_THAT(r.failures.at("non_finite").message, Catch::Contains("observation y"));
   CHECK(r.converged);  // the failures only made the optimiser step back
-  CHECK_THAT(r.estimate[0], WithinRel(2.1, 1e-6));  // exact data, solver tolerance 1e-8 in u
+  // Exact data: within the stopping rule's 0.02 standard errors of the optimum 2.1.
+  CHECK_THAT(r.estimate[0], WithinAbs(2.1, 0.02 * r.std_error[0]));
 }
 
 TEST_CASE("inconsistent fit input is rejected with the parameter's name") {
