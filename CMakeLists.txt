@@ -62,7 +62,7 @@ target_link_libraries(railflex_io PUBLIC railflex_model tomlplusplus::tomlpluspl
 # solvers/: SUNDIALS, odeint and the classic schemes; sees only DaeSystem.
 railflex_library(railflex_solvers solvers)
 target_link_libraries(railflex_solvers PUBLIC railflex_model fmt::fmt
-  SUNDIALS::ida_shared SUNDIALS::idas_shared SUNDIALS::cvode_shared
+  SUNDIALS::idas_shared SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsolklu_shared
   SUNDIALS::sunlinsoldense_shared Boost::boost klu)

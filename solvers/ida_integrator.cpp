@@ -1,7 +1,7 @@
 #include "solvers/ida_integrator.hpp"
 
 #include <fmt/format.h>
-#include <ida/ida.h>
+#include <idas/idas.h>  // IDAS: IDA plus forward sensitivities (one library for both)
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -14,6 +14,7 @@
 
 #include "model/dae/fd_jacobian.hpp"
 #include "solvers/fast_vector_ops.hpp"
+#include "solvers/ida_hooks.hpp"
 #include "solvers/reduced_klu.hpp"
 #include "solvers/sundials_driver.hpp"
 #include "solvers/sundials_handles.hpp"
@@ -53,6 +54,7 @@ struct CallbackData {
   long fd_residuals = 0;
   long symbolic = 0;
   double residual_s = 0, jacobian_s = 0, setup_s = 0, solve_s = 0;
+  ida_detail::StepperHooks* hooks = nullptr;  // extension (sensitivities), may be null
 };
 
 std::span<const double> cview(N_Vector v) {
@@ -233,7 +235,8 @@ struct LinearSolverSet {
 // matrix and the vectors, and the SUNContext last.
 class IdaStepper final : public sundials::SundialsStepper {
  public:
-  IdaStepper(model::DaeSystem& system, const IntegratorOptions& o, double t_end)
+  IdaStepper(model::DaeSystem& system, const IntegratorOptions& o, double t_end,
+             ida_detail::StepperHooks* hooks)
       : system_(system),
         o_(o),
         n_(system.size()),
@@ -276,6 +279,8 @@ class IdaStepper final : public sundials::SundialsStepper {
       check(IDARootInit(mem, static_cast<int>(nroots), root_cb), "IDARootInit");
       check(IDASetNoInactiveRootWarn(mem), "IDASetNoInactiveRootWarn");
     }
+    d_.hooks = hooks;
+    if (hooks) hooks->init(mem, ctx_);
   }
 
   sundials::CallbackState& callbacks() { return d_.cb; }
@@ -301,6 +306,9 @@ class IdaStepper final : public sundials::SundialsStepper {
     const int flag = IDACalcIC(mem, icopt, t_next);
     if (flag < 0) return flag;
     check(IDAGetConsistentIC(mem, y_, yp_), "IDAGetConsistentIC");
+    double t0 = 0.0;
+    if (d_.hooks) check(IDAGetCurrentTime(mem, &t0), "IDAGetCurrentTime");
+    if (d_.hooks) d_.hooks->after_initial_condition(mem, t0);
     return flag;
   }
 
@@ -311,10 +319,14 @@ class IdaStepper final : public sundials::SundialsStepper {
   bool is_tstop_return(int flag) const override { return flag == IDA_TSTOP_RETURN; }
 
   sundials::StateView accepted(double) override { return {cview(y_), cview(yp_)}; }
-  sundials::StateView observed(double, const char*) override { return {cview(y_), cview(yp_)}; }
+  sundials::StateView observed(double t, const char*) override {
+    if (d_.hooks) d_.hooks->at(mem_->get(), t);
+    return {cview(y_), cview(yp_)};
+  }
   sundials::StateView dense(double t) override {
     check(IDAGetDky(mem_->get(), t, 0, yout_), "IDAGetDky");
     check(IDAGetDky(mem_->get(), t, 1, ypout_), "IDAGetDky");
+    if (d_.hooks) d_.hooks->at(mem_->get(), t);
     return {cview(yout_), cview(ypout_)};
   }
   std::span<double> event_y(double) override { return sun::view(y_); }
@@ -323,6 +335,7 @@ class IdaStepper final : public sundials::SundialsStepper {
     check(IDAGetRootInfo(mem_->get(), info.data()), "IDAGetRootInfo");
   }
   void reinitialise(double t, double t_end) override {
+    if (d_.hooks) d_.hooks->reinitialise(mem_->get(), t);
     check(IDAReInit(mem_->get(), t, y_, yp_), "IDAReInit");
     check(IDASetStopTime(mem_->get(), t_end), "IDASetStopTime");
   }
@@ -458,13 +471,24 @@ class IdaStepper final : public sundials::SundialsStepper {
 
 }  // namespace
 
-SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& request) {
+namespace ida_detail {
+
+SolveResult solve_ida(model::DaeSystem& system, const SolveRequest& request,
+                      const IntegratorOptions& options, StepperHooks* hooks) {
   const sundials::StartTime start;
   if (system.size() == 0) throw std::invalid_argument("IdaIntegrator: empty system");
   const double t0 = system.initial_time();
-  sundials::check_request(request, options_, system.size(), t0, "IdaIntegrator");
-  IdaStepper stepper(system, options_, request.t_end);
-  return sundials::run(stepper, stepper.callbacks(), system, request, options_, t0, start);
+  sundials::check_request(request, options, system.size(), t0, "IdaIntegrator");
+  IdaStepper stepper(system, options, request.t_end, hooks);
+  return sundials::run(stepper, stepper.callbacks(), system, request, options, t0, start);
+}
+
+StepperHooks* hooks_of(void* user_data) { return static_cast<CallbackData*>(user_data)->hooks; }
+
+}  // namespace ida_detail
+
+SolveResult IdaIntegrator::solve(model::DaeSystem& system, const SolveRequest& request) {
+  return ida_detail::solve_ida(system, request, options_, nullptr);
 }
 
 }  // namespace railflex::solvers
