@@ -39,7 +39,7 @@ struct Options {
   std::string case_file, out = "identify-out", residual = "time";
   std::vector<std::string> measured, channels, params, priors, set;
   double t_begin = 0.0, t_end = 0.0, sigma = 0.0, rtol = 1e-7, atol = 1e-10;
-  bool sigma_given = false, solver_check = true, model_scatter = true;
+  bool sigma_given = false, solver_check = true, model_scatter = true, sensitivities = false;
   int max_iterations = 30, jobs = 1;
   double f_min = 20.0, f_max = 2000.0, band_hz = 20.0, segment = 0.1, overlap = 0.5;
   double step_tolerance = 0.02;
@@ -311,6 +311,7 @@ int run(const Options& o) {
   fo.max_iterations = o.max_iterations;
   fo.jobs = o.jobs;
   fo.step_tolerance_sigma = o.step_tolerance;
+  fo.sensitivities = o.sensitivities;
   // Spectral residuals carry their own noise model; time series need --sigma for it.
   fo.sigma_known = o.sigma_given || kind != id::ResidualKind::kTime;
   fo.progress = [](const id::FitProgress& p) {
@@ -425,6 +426,10 @@ int run(const Options& o) {
   j["simulations"] = r.simulations;
   j["jacobians"] = {{"sensitivities", r.jacobian_sensitivity},
                     {"central_differences", r.jacobian_differences}};
+  std::string note;
+  for (const auto& part : model->parts())
+    if (note.empty()) note = part->simulator().sensitivity_note();
+  j["sensitivity_note"] = note.empty() ? nlohmann::json(nullptr) : nlohmann::json(note);
   j["time_s"] = {{"sensitivity_runs", r.sensitivity_s}, {"plain_runs", r.plain_s}};
   j["failed_simulations"] = r.failed_simulations;
   j["fitted_simulation_failure"] = comparison.empty()
@@ -442,9 +447,13 @@ int run(const Options& o) {
   for (const auto& [n, version] : railflex::io::library_versions()) jv[n] = version;
   railflex::io::write_file_atomically(fs::path(o.out) / "fit.json", j.dump(2) + "\n");
 
-  fmt::print("{} after {} iterations, {} simulations ({} failed), {:.1f} s\n",
-             r.converged ? "converged" : "NOT converged", r.iterations, r.simulations,
-             r.failed_simulations, r.wall_s);
+  fmt::print(
+      "{} after {} iterations, {} simulations ({} failed), {:.1f} s; Jacobians: {} from "
+      "sensitivities ({:.1f} s), {} by central differences (plain runs {:.1f} s)\n",
+      r.converged ? "converged" : "NOT converged", r.iterations, r.simulations,
+      r.failed_simulations, r.wall_s, r.jacobian_sensitivity, r.sensitivity_s,
+      r.jacobian_differences, r.plain_s);
+  if (!note.empty()) fmt::print("  sensitivities not used: {}\n", note);
   for (const auto& [k, f] : r.failures)
     fmt::print("  failed simulations, {}: {} (first: {})\n", k, f.count, f.message.substr(0, 200));
   for (std::size_t i = 0; i < params.size(); ++i)
@@ -508,6 +517,10 @@ const bool registered = railflex::cli::register_command(
       app.add_option("--step-tolerance", o->step_tolerance,
                      "Converged when the Gauss-Newton step is below this many standard errors")
           ->default_val(0.02);
+      app.add_option("--sensitivities", o->sensitivities,
+                     "Jacobians from IDAS forward sensitivities where they apply (time residuals, "
+                     "no events)")
+          ->default_val(false);
       app.add_option("--solver-check", o->solver_check,
                      "Re-evaluate at 10x tighter tolerances at the estimate")
           ->default_val(true);

@@ -8,12 +8,14 @@
 #include <mutex>
 #include <regex>
 
+#include "identification/case_sensitivities.hpp"
 #include "io/case_file.hpp"
 #include "io/case_keys.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "model/system/vehicle_track_system.hpp"
 #include "run/system_factory.hpp"
+#include "solvers/ida_sensitivity.hpp"
 #include "solvers/integrator_factory.hpp"
 
 namespace railflex::identification {
@@ -49,6 +51,8 @@ struct CaseSimulator::Impl {
   // wheelset FE (they depend on wheelset.fe.* and wheelset.fmax only).
   std::optional<model::wheelset::WheelsetModalData> modes;
   mutable std::atomic<long> runs{0};
+  mutable std::atomic<bool> sensitivities_off{false};
+  mutable std::string sensitivity_note;  // under failure_mutex
   mutable std::mutex failure_mutex;
   mutable std::string last_failure;
 
@@ -119,11 +123,88 @@ struct CaseSimulator::Impl {
     };
     integrator->solve(*system, req);
     if (next != times.size()) throw ModelError("the simulation stopped before the last sample");
-    predicted.resize(observations.size());
+    unpack(sampled, 1, predicted);
+  }
+
+  // sampled[time][k * width + w] -> out[k][i * width + w] for observation k's samples i.
+  void unpack(const std::vector<std::vector<double>>& sampled, std::size_t width,
+              std::vector<std::vector<double>>& out) const {
+    out.resize(observations.size());
     for (std::size_t k = 0; k < observations.size(); ++k) {
-      predicted[k].resize(slot[k].size());
-      for (std::size_t i = 0; i < slot[k].size(); ++i) predicted[k][i] = sampled[slot[k][i]][k];
+      out[k].resize(slot[k].size() * width);
+      for (std::size_t i = 0; i < slot[k].size(); ++i)
+        for (std::size_t w = 0; w < width; ++w)
+          out[k][i * width + w] = sampled[slot[k][i]][k * width + w];
     }
+  }
+
+  // One IDAS run with the forward sensitivities of every fitted parameter.
+  void simulate_sensitivities(std::span<const double> theta, std::vector<std::vector<double>>& y,
+                              std::vector<std::vector<double>>& dy) const {
+    const auto c = load(theta);
+    if (c.solver.name != "ida")
+      throw solvers::SensitivityUnavailable("forward sensitivities need solver.name = \"ida\"");
+    ++runs;
+    const std::size_t p = theta.size();
+    std::vector<std::unique_ptr<model::VehicleTrackSystem>> perturbed;
+    std::vector<double> h, scale;
+    std::vector<std::vector<double>> s0;
+    std::vector<double> tp(theta.begin(), theta.end());
+    const auto static_at = [&](double value, std::size_t j) {
+      tp[j] = value;
+      const model::VehicleTrackSystem sys(config(load(tp)));
+      tp[j] = theta[j];
+      return std::vector<double>(sys.static_state().begin(), sys.static_state().end());
+    };
+    for (std::size_t j = 0; j < p; ++j) {
+      const double s = std::abs(theta[j]) > 0 ? std::abs(theta[j]) : 1.0;
+      scale.push_back(s);
+      h.push_back(1e-6 * s);  // case_sensitivities.hpp: the steps and their errors
+      tp[j] = theta[j] + h.back();
+      perturbed.push_back(std::make_unique<model::VehicleTrackSystem>(config(load(tp))));
+      tp[j] = theta[j];
+      const double h0 = 1e-4 * s;
+      auto plus = static_at(theta[j] + h0, j);
+      const auto minus = static_at(theta[j] - h0, j);
+      for (std::size_t i = 0; i < plus.size(); ++i) plus[i] = (plus[i] - minus[i]) / (2 * h0);
+      s0.push_back(std::move(plus));
+    }
+    CaseParametricDae dae(std::make_unique<model::VehicleTrackSystem>(config(c)),
+                          std::move(perturbed), h, std::move(s0), scale);
+    auto& system = dae.system();
+    const auto options = run::integrator_options(c.solver, system);
+    const auto names = system.output_names();
+    const auto column = columns(names);
+    const std::size_t n = system.size(), m = observations.size();
+    // Magnitude floors of the unknowns for the output differences: atol / rtol.
+    std::vector<double> floor(n, options.atol / options.rtol);
+    for (std::size_t i = 0; i < options.atol_vector.size(); ++i)
+      floor[i] = options.atol_vector[i] / options.rtol;
+    std::vector<std::vector<double>> sampled(times.size()), dsampled(times.size());
+    std::vector<double> out(names.size()), dout(names.size());
+    std::size_t next = 0;
+    solvers::SensitivityRequest req;
+    req.t_end = t_end;
+    req.output_times = times;
+    req.observer = [&](double t, std::span<const double> yv, std::span<const double> ypv,
+                       std::span<const std::span<const double>> sv,
+                       std::span<const std::span<const double>> spv) {
+      system.outputs(t, yv, ypv, out);
+      auto& row = sampled[next];
+      auto& drow = dsampled[next++];
+      row.resize(m);
+      drow.resize(m * p);
+      for (std::size_t k = 0; k < m; ++k) row[k] = out[column[k]];
+      for (std::size_t j = 0; j < p; ++j) {
+        dae.output_sensitivity(j, t, yv, ypv, sv[j], spv[j], out, floor, dout);
+        for (std::size_t k = 0; k < m; ++k) drow[k * p + j] = dout[column[k]];
+      }
+      return true;
+    };
+    solvers::solve_with_sensitivities(dae, req, options);
+    if (next != times.size()) throw ModelError("the simulation stopped before the last sample");
+    unpack(sampled, 1, y);
+    unpack(dsampled, p, dy);
   }
 };
 
@@ -192,6 +273,26 @@ bool CaseSimulator::operator()(std::span<const double> theta,
     impl_->last_failure = failure_kind(std::current_exception()) + ": " + e.what();
     return false;
   }
+}
+
+bool CaseSimulator::simulate_with_sensitivities(
+    std::span<const double> theta, std::vector<std::vector<double>>& predicted,
+    std::vector<std::vector<double>>& dpredicted) const {
+  if (impl_->sensitivities_off) return false;
+  try {
+    impl_->simulate_sensitivities(theta, predicted, dpredicted);
+    return true;
+  } catch (const solvers::SensitivityUnavailable& e) {
+    impl_->sensitivities_off = true;
+    const std::lock_guard lock(impl_->failure_mutex);
+    impl_->sensitivity_note = e.what();
+    return false;
+  }
+}
+
+std::string CaseSimulator::sensitivity_note() const {
+  const std::lock_guard lock(impl_->failure_mutex);
+  return impl_->sensitivity_note;
 }
 
 std::string CaseSimulator::last_failure() const {

@@ -48,6 +48,15 @@ class CaseSimulator {
   // The channels of `observations` at their times for parameters theta. Throws what went
   // wrong: InputError (the case rejected the values), ModelError, solvers::IntegrationError.
   void simulate(std::span<const double> theta, std::vector<std::vector<double>>& predicted) const;
+  // simulate() and the sensitivities dpredicted[k][i * p + j] = d predicted[k][i] / d theta_j
+  // from one IDAS run (identification/case_sensitivities.hpp). false when they do not apply:
+  // another integrator than IDA, or an event during the run (a contact switch, a window shift
+  // of the moving track); the reason is kept (sensitivity_note()) and later calls return false
+  // at once. Throws like simulate() on a failed run.
+  bool simulate_with_sensitivities(std::span<const double> theta,
+                                   std::vector<std::vector<double>>& predicted,
+                                   std::vector<std::vector<double>>& dpredicted) const;
+  std::string sensitivity_note() const;
   // simulate() as a bool: false when it threw; last_failure() then says why.
   bool operator()(std::span<const double> theta, std::vector<std::vector<double>>& predicted) const;
   // "<kind>: <message>" of the last failed operator() call (kind: fit.hpp failure_kind()).

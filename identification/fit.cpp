@@ -201,6 +201,7 @@ class Evaluator {
 
   // The model's own Jacobian (forward sensitivities), chained to u.
   bool sensitivity_jacobian(const double* u, double* r, double* jac) {
+    if (!options_.sensitivities || sensitivities_off_) return false;
     std::vector<double> theta;
     theta_of(u, theta);
     std::vector<double> dr(m_model_ * p_);
@@ -214,7 +215,11 @@ class Evaluator {
       failed(failure_kind(std::current_exception()), e.what());
       return false;
     }
-    if (!ok) return false;
+    if (!ok) {
+      sensitivities_off_ = true;  // e.g. events in the run: central differences from now on
+      counts_.sensitivity_s += seconds_since(t0);
+      return false;
+    }
     ++counts_.simulations;
     ++counts_.jacobian_sensitivity;
     counts_.sensitivity_s += seconds_since(t0);
@@ -259,6 +264,7 @@ class Evaluator {
   FitResult& counts_;
   std::size_t p_, m_model_, m_ = 0;
   std::vector<Prior> priors_;
+  bool sensitivities_off_ = false;
   std::mutex mutex_;
   std::vector<double> last_u_, last_r_, last_ju_, last_jr_, last_j_;
 };

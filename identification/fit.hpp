@@ -104,6 +104,9 @@ struct FitOptions {
   double gradient_tolerance = 1e-12;
   double difference_step = 1e-3;  // central-difference step in u (0.1 % of theta)
   int jobs = 1;                   // threads for the central-difference evaluations
+  // Ask the model for its own Jacobian (forward sensitivities) first; after the first time it
+  // declines, central differences only.
+  bool sensitivities = true;
   // The residuals are weighted by the true noise sigma (the step test and the identifiability
   // use the given-sigma errors), else by a scale only (the chi-square-scaled errors).
   bool sigma_known = true;

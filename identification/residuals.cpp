@@ -116,6 +116,21 @@ void ExperimentResiduals::residuals(std::span<const double> theta, std::span<dou
   for (std::size_t i = 0; i < size_; ++i) r[i] = (r[i] - target_[i]) / scale_[i];
 }
 
+bool ExperimentResiduals::residuals_and_jacobian(std::span<const double> theta, std::span<double> r,
+                                                 std::span<double> drdtheta) const {
+  if (kind_ != ResidualKind::kTime) return false;
+  std::vector<std::vector<double>> y, dy;
+  if (!sim_.simulate_with_sensitivities(theta, y, dy)) return false;
+  const std::size_t p = theta.size();
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < y.size(); ++k)
+    for (std::size_t s = 0; s < y[k].size(); ++s, ++i) {
+      r[i] = (y[k][s] - target_[i]) / scale_[i];
+      for (std::size_t j = 0; j < p; ++j) drdtheta[i * p + j] = dy[k][s * p + j] / scale_[i];
+    }
+  return true;
+}
+
 std::vector<ResidualRow> ExperimentResiduals::rows(std::span<const double> theta) const {
   std::vector<std::vector<double>> y;
   sim_.simulate(theta, y);
@@ -145,6 +160,19 @@ std::vector<ResidualRow> ExperimentResiduals::rows(std::span<const double> theta
 JointResiduals::JointResiduals(std::vector<std::unique_ptr<ExperimentResiduals>> parts)
     : parts_(std::move(parts)) {
   for (const auto& p : parts_) size_ += p->size();
+}
+
+bool JointResiduals::residuals_and_jacobian(std::span<const double> theta, std::span<double> r,
+                                            std::span<double> drdtheta) const {
+  std::size_t at = 0;
+  const std::size_t p = theta.size();
+  for (const auto& part : parts_) {
+    if (!part->residuals_and_jacobian(theta, r.subspan(at, part->size()),
+                                      drdtheta.subspan(at * p, part->size() * p)))
+      return false;
+    at += part->size();
+  }
+  return true;
 }
 
 void JointResiduals::residuals(std::span<const double> theta, std::span<double> r) const {

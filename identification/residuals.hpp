@@ -60,6 +60,10 @@ class ExperimentResiduals final : public ResidualModel {
   std::size_t size() const override { return size_; }
   void residuals(std::span<const double> theta, std::span<double> r) const override;
   bool thread_safe() const override { return true; }
+  // Time-domain residuals: from one run with forward sensitivities (false when they do not
+  // apply, CaseSimulator::simulate_with_sensitivities; spectral residuals: always false).
+  bool residuals_and_jacobian(std::span<const double> theta, std::span<double> r,
+                              std::span<double> drdtheta) const override;
 
   // Measured against simulated at theta (one run); throws like residuals().
   std::vector<ResidualRow> rows(std::span<const double> theta) const;
@@ -87,6 +91,8 @@ class JointResiduals final : public ResidualModel {
   std::size_t size() const override { return size_; }
   void residuals(std::span<const double> theta, std::span<double> r) const override;
   bool thread_safe() const override { return true; }
+  bool residuals_and_jacobian(std::span<const double> theta, std::span<double> r,
+                              std::span<double> drdtheta) const override;
   const std::vector<std::unique_ptr<ExperimentResiduals>>& parts() const { return parts_; }
 
  private:

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "solvers/callback_guard.hpp"
@@ -123,8 +124,7 @@ class Sensitivities final : public ida_detail::StepperHooks {
     const auto ri = p.row_idx();
     std::copy(ftheta_.begin(), ftheta_.end(), out.begin());
     for (model::Index c = 0; c < p.cols(); ++c)
-      for (model::Index k = cp[c]; k < cp[c + 1]; ++k)
-        out[ri[k]] += j0_[k] * s[c] + (j1_[k] - j0_[k]) * sp[c];
+      for (model::Index k = cp[c]; k < cp[c + 1]; ++k) out[ri[k]] += j0_[k] * s[c] + j1_[k] * sp[c];
     return true;
   }
 
@@ -136,11 +136,19 @@ class Sensitivities final : public ida_detail::StepperHooks {
       return true;
     auto& sys = dae_.system();
     sys.prepare_jacobian(t, y);
+    const auto revision = sys.pattern_revision();
     const auto nnz = static_cast<std::size_t>(sys.jacobian_pattern().nnz());
-    j0_.resize(nnz);
-    j1_.resize(nnz);
     have_j_ = false;
-    if (!sys.jacobian(t, y, yp, 0.0, j0_) || !sys.jacobian(t, y, yp, 1.0, j1_)) return false;
+    j0_.resize(nnz);
+    if (!sys.jacobian(t, y, yp, 0.0, j0_)) return false;
+    // F_y' = J(1) - J(0): once per pattern when the model declares it constant.
+    if (!dae_.constant_derivative_jacobian() || !have_fyp_ || revision != fyp_revision_) {
+      j1_.resize(nnz);
+      if (!sys.jacobian(t, y, yp, 1.0, j1_)) return false;
+      for (std::size_t k = 0; k < nnz; ++k) j1_[k] -= j0_[k];
+      have_fyp_ = true;
+      fyp_revision_ = revision;
+    }
     jt_ = t;
     jy_.assign(y.begin(), y.end());
     jyp_.assign(yp.begin(), yp.end());
@@ -155,9 +163,10 @@ class Sensitivities final : public ida_detail::StepperHooks {
   sun::Vector template_;
   std::unique_ptr<VectorArray> ys_, yps_;
   std::vector<double> pbar_, ftheta_;
-  std::vector<double> j0_, j1_, jy_, jyp_;  // J(0), J(1) at (jt_, jy_, jyp_)
+  std::vector<double> j0_, j1_, jy_, jyp_;  // J(0) and F_y' = J(1) - J(0) at (jt_, jy_, jyp_)
   double jt_ = 0.0;
-  bool have_j_ = false;
+  bool have_j_ = false, have_fyp_ = false;
+  std::uint64_t fyp_revision_ = 0;
   std::vector<std::span<const double>> s_views_, sp_views_;
   CallbackGuard guard_;
 };

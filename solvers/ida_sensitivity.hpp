@@ -10,11 +10,14 @@
 // sensitivities in the local error test (IDASetSensErrCon, tolerances IDASensEEtolerances: the
 // state's, scaled by the parameter's magnitude). The sensitivity residual is
 //   F_y s_j + F_y' s_j' + F_theta_j = J(0) s_j + (J(1) - J(0)) s_j' + F_theta_j
-// with the model's analytic iteration matrix J(cj) = F_y + cj F_y' (linear in cj; J(0) and J(1)
-// evaluated once per step, where the staggered corrector holds the state), F_theta_j from the
-// model. A model without an analytic Jacobian is refused (SensitivityUnavailable): directional
-// differences of the residual at one tolerance unit (IDAS's internal increment) were measured too
-// noisy for the sensitivities' own error test on a DAE with algebraic unknowns.
+// with the model's analytic iteration matrix J(cj) = F_y + cj F_y' (linear in cj): J(0) once per
+// step (the staggered corrector holds the state while it solves for the sensitivities), F_y' once
+// per pattern when the model declares it constant (ParametricDae::constant_derivative_jacobian),
+// F_theta_j from the model. A model without an analytic Jacobian is refused
+// (SensitivityUnavailable): central directional differences of the residual with IDAS's
+// increment (one tolerance unit) were tried and left the sensitivities' corrector failing on a
+// DAE with an algebraic unknown (their round-off, ~eps / rtol, against the sensitivities' own
+// tolerances).
 //
 // Events: a root that fires (a contact switch, a window shift of the moving track) would need
 // the sensitivities' jump conditions; this integrator does not carry them: it stops with

@@ -34,6 +34,8 @@ class ParametricDae {
   // dy0/dtheta_j and dy0'/dtheta_j of the start state (the integrator's consistent-initial-
   // condition step corrects the derivatives and the algebraic components).
   virtual void initial_sensitivity(std::size_t j, std::span<double> s, std::span<double> sp) = 0;
+  // dF/dy' does not depend on (t, y, y') (a constant mass matrix): solvers may evaluate it once.
+  virtual bool constant_derivative_jacobian() const { return false; }
 };
 
 }  // namespace railflex::model

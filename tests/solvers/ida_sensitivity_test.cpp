@@ -78,8 +78,10 @@ TEST_CASE("IDAS forward sensitivities of a damped oscillator match the closed fo
   const double k = 400.0, c = 2.0;
   Oscillator dae(k, c);
   solvers::IntegratorOptions o;
-  o.rtol = 1e-9;
-  o.atol = 1e-12;
+  const double rtol = GENERATE(1e-9, 1e-7);
+  o.rtol = rtol;
+  o.atol = 1e-3 * rtol;
+  INFO("rtol " << rtol);
   solvers::SensitivityRequest r;
   r.t_end = 1.0;
   for (int i = 1; i <= 10; ++i) r.output_times.push_back(0.1 * i);
@@ -100,10 +102,10 @@ TEST_CASE("IDAS forward sensitivities of a damped oscillator match the closed fo
   };
   solvers::solve_with_sensitivities(dae, r, o);
   INFO("max errors: dx/dk " << worst_k << ", dx/dc " << worst_c << ", dz/dk " << worst_z);
-  // |dx/dk| ~ t / (2 sqrt(k)) = 0.025 at t = 1 and |dx/dc| ~ t / 2 = 0.5: IDAS at rtol 1e-9
-  // with the sensitivities in the error test reaches ~5e-8 of them (measured 1.2e-9, 4.5e-9 and
-  // 4.7e-7 of dz/dk ~ 10); 1e-6 relative bounds.
-  CHECK(worst_k < 1e-6 * 0.025);
-  CHECK(worst_c < 1e-6 * 0.5);
-  CHECK(worst_z < 1e-6 * 0.025 * k);
+  // |dx/dk| ~ t / (2 sqrt(k)) = 0.025 at t = 1 and |dx/dc| ~ t / 2 = 0.5: global errors of a
+  // few hundred rtol of them (measured at 1e-9: 1.2e-9, 4.5e-9 and 4.7e-7 of dz/dk ~ 10); 1e3
+  // rtol relative bounds.
+  CHECK(worst_k < 1e3 * rtol * 0.025);
+  CHECK(worst_c < 1e3 * rtol * 0.5);
+  CHECK(worst_z < 1e3 * rtol * 0.025 * k);
 }
