@@ -121,3 +121,78 @@ TEST_CASE("railflex identify rejects bad input before fitting") {
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("identify_nan.csv") && Contains("not a finite value"));
 }
+
+namespace {
+// A synthetic record of the example case (railflex synth: rtol 1e-9, atol 1e-12).
+std::filesystem::path synth(const std::string& name, const std::string& args) {
+  const auto file = scratch_file(name);
+  const auto r = run_cli("synth " + kCase + " " + args + " --out " + file.string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  return file;
+}
+
+nlohmann::json fit_json(const std::filesystem::path& out) {
+  std::ifstream in(out / "fit.json");
+  return nlohmann::json::parse(in);
+}
+}  // namespace
+
+TEST_CASE("identify twins: noise-free within the solver-error check, 3 % noise within 3 sigma") {
+  const std::string cz = " --channel bogie1_acc_z --param vehicle.primary.cz=9e3:1e3:1e5 ";
+  const double truth = 13.0e3;  // the preset's primary damping (cases/vehicles/crh380a.toml)
+  // Noise-free: the estimate's error is the integration error's (of the record at rtol 1e-9 and
+  // of the fit at 1e-7), which the check measures by rerunning at 1e-8.
+  const auto clean = synth("twin_clean.csv", "--channel bogie1_acc_z --t-begin 0.01 --t-end 0.06");
+  const auto out_clean = scratch_file("twin_clean");
+  auto r = run_cli("identify " + kCase + " --measured " + clean.string() + cz + "--out " +
+                   out_clean.string());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  const auto jc = fit_json(out_clean);
+  const double est = jc["parameters"][0]["estimate"].get<double>();
+  const double shift = jc["solver_check"]["shift"][0].get<double>();
+  INFO("noise-free: estimate " << est << ", check's shift " << shift);
+  // The check sees the fit's share of the error only (measured: error 1.3 N s/m, shift 0.40; the
+  // step-limited BDF error (max_step 1e-4) does not shrink tenfold with rtol): 5 shifts.
+  CHECK(std::abs(est - truth) <= 5.0 * std::abs(shift));
+  // 3 % white noise (seeded), fitted on 1 and 2 threads.
+  const auto noisy = synth(
+      "twin_noisy.csv", "--channel bogie1_acc_z --t-begin 0.01 --t-end 0.06 --noise 3% --seed 5");
+  const auto out1 = scratch_file("twin_noisy_1"), out2 = scratch_file("twin_noisy_2");
+  r = run_cli("identify " + kCase + " --measured " + noisy.string() + cz + "--jobs 1 --out " +
+              out1.string());
+  REQUIRE(r.code == 0);
+  r = run_cli("identify " + kCase + " --measured " + noisy.string() + cz + "--jobs 2 --out " +
+              out2.string());
+  REQUIRE(r.code == 0);
+  const auto j1 = fit_json(out1), j2 = fit_json(out2);
+  const auto& p1 = j1["parameters"][0];
+  INFO("3 % noise: " << p1["estimate"] << " +- " << p1["std_error"]);
+  // Gaussian noise, a locally linear model: within 3 standard errors with 99.7 % probability
+  // (measured 0.5 of them).
+  CHECK(std::abs(p1["estimate"].get<double>() - truth) < 3.0 * p1["std_error"].get<double>());
+  // The central differences run in parallel, each into its own buffer: the same bits.
+  CHECK(p1["estimate"].get<double>() == j2["parameters"][0]["estimate"].get<double>());
+  CHECK(p1["std_error"].get<double>() == j2["parameters"][0]["std_error"].get<double>());
+  CHECK(j1["simulations"] == j2["simulations"]);
+}
+
+TEST_CASE("the solver-error check fires when the fit's tolerance is the case's loose one") {
+  // The primary stiffness from the normal force, noise-free (weights: the channel's RMS), fitted
+  // at the case's rtol 1e-5 / atol 1e-8: the integration error moves the estimate by many of its
+  // (chi-square-scaled) standard errors (measured 12), and identify says so.
+  const auto rec =
+      synth("check_fires.csv", "--channel w1l_normal_force --t-begin 0.01 --t-end 0.1");
+  const auto out = scratch_file("check_fires");
+  const auto r = run_cli("identify " + kCase + " --measured " + rec.string() +
+                         " --channel w1l_normal_force --param vehicle.primary.kz=1e6 --rtol 1e-5 "
+                         "--atol 1e-8 --out " +
+                         out.string());
+  INFO(r.out << r.err);
+  const auto j = fit_json(out);
+  CHECK(j["solver_check"]["done"].get<bool>());
+  CHECK(j["solver_check"]["warning"].get<bool>());
+  CHECK(j["solver_check"]["max_shift_sigma"].get<double>() > 0.1);
+  CHECK_THAT(r.err, Contains("WARNING") && Contains("tighten"));
+}
