@@ -8,4 +8,7 @@ foreach(src IN LISTS bench_srcs)
     railflex_solvers railflex_run railflex_warnings fmt::fmt)
   target_compile_definitions(railflex_bench_${name} PRIVATE
     RAILFLEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name STREQUAL "identification")
+    target_link_libraries(railflex_bench_${name} PRIVATE railflex_identification)
+  endif()
 endforeach()

@@ -106,7 +106,7 @@ struct FitOptions {
   int jobs = 1;                   // threads for the central-difference evaluations
   // Ask the model for its own Jacobian (forward sensitivities) first; after the first time it
   // declines, central differences only.
-  bool sensitivities = true;
+  bool sensitivities = false;
   // The residuals are weighted by the true noise sigma (the step test and the identifiability
   // use the given-sigma errors), else by a scale only (the chi-square-scaled errors).
   bool sigma_known = true;
