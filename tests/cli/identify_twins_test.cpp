@@ -26,21 +26,26 @@ double deviation(const nlohmann::json& j, std::size_t i, double truth) {
 
 }  // namespace
 
-TEST_CASE("modal twin: the second bending mode's frequency and damping from axle-box "
-          "accelerations",
-          "[.][slow]") {
-  // Rigid rails, Model III (bending modes), a vertical harmonic irregularity whose passing
-  // frequency V / lambda = 83.33 / 0.4 = 208 Hz excites mode 4 (the second vertical bending
-  // mode, 208.6 Hz in the CRH380A-type wheelset's FE). The truth is set as the mode's override:
-  // 205 Hz and 1.2 % damping.
-  const std::string kase = std::string(RAILFLEX_SOURCE_DIR) +
-                           "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=3 "
-                           "--set irregularity.irr1.wavelength=0.4 --set run.sample_rate=5000";
+TEST_CASE(
+    "modal twin: the second bending mode's frequency and damping from axle-box "
+    "accelerations",
+    "[.][slow]") {
+  // Rigid rails, Model III (bending modes), a vertical harmonic irregularity on the left rail
+  // whose passing frequency V / lambda = 83.33 / 0.4 = 208 Hz excites mode 4 (the second
+  // vertical bending mode, 208.6 Hz in the CRH380A-type wheelset's FE; antisymmetric, so an
+  // irregularity on both rails would not excite it). The truth is set as the mode's override:
+  // 205 Hz and 1.2 % damping. Measured: 204.924 +- 0.166 Hz, 0.01173 +- 0.00072, 38 runs.
+  const std::string kase =
+      std::string(RAILFLEX_SOURCE_DIR) +
+      "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=3 "
+      "--set irregularity.irr1.wavelength=0.4 --set irregularity.irr1.rails=left "
+      "--set run.sample_rate=5000";
   const auto rec = scratch_file("modal_twin.csv");
-  auto r = run_cli("synth " + kase +
-                   " --set wheelset.mode.4.frequency_hz=205 --set wheelset.mode.4.damping_ratio=0.012"
-                   " --channel ab1l_acc_z --t-begin 0.1 --t-end 0.3 --noise 3% --seed 3 --out " +
-                   rec.string());
+  auto r =
+      run_cli("synth " + kase +
+              " --set wheelset.mode.4.frequency_hz=205 --set wheelset.mode.4.damping_ratio=0.012"
+              " --channel ab1l_acc_z --t-begin 0.1 --t-end 0.3 --noise 3% --seed 3 --out " +
+              rec.string());
   REQUIRE(r.code == 0);
   const auto out = scratch_file("modal_twin");
   r = run_cli("identify " + kase + " --measured " + rec.string() +
@@ -56,9 +61,10 @@ TEST_CASE("modal twin: the second bending mode's frequency and damping from axle
   CHECK_FALSE(j["solver_check"]["warning"].get<bool>());
 }
 
-TEST_CASE("frequency-domain twin: pad and ballast stiffness from axle-box spectra under an "
-          "unknown random irregularity",
-          "[.][slow]") {
+TEST_CASE(
+    "frequency-domain twin: pad and ballast stiffness from axle-box spectra under an "
+    "unknown random irregularity",
+    "[.][slow]") {
   // The FE track under the German low-disturbance spectrum: the record with the phases of seed
   // 7, the fit with those of the case's seed 2016 (the irregularity is not known to the fit, only
   // its spectrum); log-PSD bands of 20 Hz from 20 to 1000 Hz of 0.9 s, 0.1 s Hann segments.
