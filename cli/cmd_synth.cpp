@@ -48,8 +48,13 @@ int run(const Options& o) {
   if (used + (relative ? 1 : 0) != o.noise.size() || !(noise >= 0.0) || !std::isfinite(noise))
     throw InputError(
         fmt::format("--noise {}: expected SIGMA >= 0 or a percentage, e.g. 3%", o.noise));
-  std::vector<std::string> sets = o.set;
+  // The case without the random irregularity (for its speed and start), whose keys a --set may
+  // refine (e.g. irregularity.synth.components=vertical).
+  std::vector<std::string> sets;
+  for (const auto& s : o.set)
+    if (o.random_irregularity.empty() || s.rfind("irregularity.synth.", 0) != 0) sets.push_back(s);
   const auto base = railflex::io::load_run_case(o.case_file, sets);
+  sets = o.set;
   if (!o.random_irregularity.empty()) {
     // A PSD realisation over the whole run, tabulated (docs/excitations.md).
     const double x0 = base.system.start_position - 100.0;
@@ -60,7 +65,7 @@ int run(const Options& o) {
                           std::string("irregularity.synth.tabulate_step=0.0125"),
                           fmt::format("irregularity.synth.x_begin={:.17g}", x0),
                           fmt::format("irregularity.synth.x_end={:.17g}", x1)})
-      sets.push_back(s);
+      sets.insert(sets.begin(), s);  // before the user's sets: theirs win
   }
   const double t_end = o.t_end > 0.0 ? o.t_end : base.run.t_end;
   const double fs = base.run.sample_rate;
@@ -125,7 +130,8 @@ const bool registered = railflex::cli::register_command(
           ->default_val("0");
       app.add_option("--seed", o->seed, "Seed of the noise")->default_val(1);
       app.add_option("--random-irregularity", o->random_irregularity,
-                     "Add a random PSD irregularity: german_low, german_high, tbt3352, fra");
+                     "Add a random PSD irregularity irregularity.synth: german_low, german_high, "
+                     "tbt3352, fra (refine it with --set irregularity.synth.KEY=VALUE)");
       app.add_option("--irregularity-seed", o->irregularity_seed, "Seed of its phases")
           ->default_val(1);
       app.add_option("--t-begin", o->t_begin, "First sample time [s]");

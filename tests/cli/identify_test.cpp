@@ -196,3 +196,49 @@ TEST_CASE("the solver-error check fires when the fit's tolerance is the case's l
   CHECK(j["solver_check"]["max_shift_sigma"].get<double>() > 0.1);
   CHECK_THAT(r.err, Contains("WARNING") && Contains("tighten"));
 }
+
+TEST_CASE("identify fits band levels jointly over two measured runs and writes their spectra") {
+  // Two speeds of the example case under a random vertical irregularity (synth's own, seed 11);
+  // the fit knows its spectrum but not its phases (--random-irregularity with seed 12). Checked:
+  // the pipeline (joint residuals, 1/3-octave bands, fit_spectra.csv), not the estimate.
+  const std::string rigid = std::string(RAILFLEX_SOURCE_DIR) +
+                            "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=1 "
+                            "--set run.sample_rate=2000";
+  std::vector<std::filesystem::path> recs;
+  for (const char* v : {"83.333", "69.444"}) {
+    recs.push_back(scratch_file(std::string("joint_") + v + ".csv"));
+    const auto r = run_cli("synth " + rigid + " --set run.speed=" + v +
+                           " --random-irregularity german_low --irregularity-seed 11"
+                           " --set irregularity.synth.components=vertical --channel "
+                           "ab1l_acc_z --t-begin 0.05 --t-end 0.35 --noise 3% --out " +
+                           recs.back().string());
+    INFO(r.out << r.err);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.out, Contains("random irregularity german_low (seed 11)"));
+  }
+  const auto out = scratch_file("joint_fit");
+  const auto r =
+      run_cli("identify " + rigid +
+              " --set irregularity.synth.type=psd --set irregularity.synth.spectrum=german_low"
+              " --set irregularity.synth.components=vertical --set irregularity.synth.seed=12"
+              " --set irregularity.synth.tabulate_step=0.0125 --set irregularity.synth.x_begin=0"
+              " --set irregularity.synth.x_end=200 --measured " +
+              recs[0].string() + " --measured \"" + recs[1].string() +
+              ";run.speed=69.444\" --channel ab1l_acc_z --residual third-octave"
+              " --f-min 20 --f-max 800 --param vehicle.primary.kz=1.5e6 --max-iterations 1"
+              " --solver-check false --jobs 2 --out " +
+              out.string());
+  INFO(r.out << r.err);
+  REQUIRE((r.code == 0 || r.code == 4));
+  std::ifstream in(out / "fit.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["residual"] == "third-octave");
+  CHECK(j["measured"].size() == 2);
+  // 1/3-octave bands 25 ... 630 Hz inside [20, 800] Hz: 15 per run.
+  CHECK(j["num_residuals"].get<long>() == 2 * j["spectral"]["bands"].get<long>());
+  const auto rows = read_csv(out / "fit_spectra.csv");
+  REQUIRE(rows.size() == 1 + static_cast<std::size_t>(j["num_residuals"].get<long>()));
+  CHECK(rows[0][0] == "experiment");
+  CHECK(rows.back()[0] == "2");
+  CHECK(std::filesystem::exists(out / "case.resolved.2.toml"));
+}
