@@ -383,6 +383,12 @@ class Monitor final : public ceres::IterationCallback {
       last_step_sigma_ = step_sigma;
       return nan;
     }
+    if (step_sigma == last_step_sigma_ && std::isfinite(last_eta_)) {
+      // A rejected step (the same point): the last estimate less the time since.
+      last_eta_ = std::max(0.0, last_eta_ - (elapsed - last_elapsed_));
+      last_elapsed_ = elapsed;
+      return last_eta_;
+    }
     const double per_iteration = elapsed / iteration;
     double remaining = o_.max_iterations - iteration;
     if (step_sigma < o_.step_tolerance_sigma) {
@@ -393,7 +399,9 @@ class Monitor final : public ceres::IterationCallback {
       remaining = std::min(remaining, std::ceil(std::max(need, 1.0)));
     }
     last_step_sigma_ = step_sigma;
-    return remaining * per_iteration;
+    last_eta_ = remaining * per_iteration;
+    last_elapsed_ = elapsed;
+    return last_eta_;
   }
 
   Evaluator& e_;
@@ -404,6 +412,7 @@ class Monitor final : public ceres::IterationCallback {
   bool converged_ = false, noise_limited_ = false;
   double final_step_sigma_ = 0.0;
   double last_step_sigma_ = std::numeric_limits<double>::quiet_NaN();
+  double last_eta_ = std::numeric_limits<double>::quiet_NaN(), last_elapsed_ = 0.0;
 };
 
 void validate(const std::vector<FitParameter>& parameters, std::size_t num_residuals,

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/common/errors.hpp"
@@ -109,9 +110,25 @@ void ExperimentResiduals::transform(const std::vector<std::vector<double>>& y,
   }
 }
 
+void ExperimentResiduals::simulate(std::span<const double> theta,
+                                   std::vector<std::vector<double>>& y) const {
+  {
+    const std::lock_guard lock(cache_mutex_);
+    for (const auto& c : cache_)
+      if (std::equal(c.theta.begin(), c.theta.end(), theta.begin(), theta.end())) {
+        y = c.y;
+        return;
+      }
+  }
+  sim_.simulate(theta, y);
+  const std::lock_guard lock(cache_mutex_);
+  cache_.push_back({std::vector<double>(theta.begin(), theta.end()), y});
+  while (cache_.size() > 2 * theta.size() + 4) cache_.pop_front();
+}
+
 void ExperimentResiduals::residuals(std::span<const double> theta, std::span<double> r) const {
   std::vector<std::vector<double>> y;
-  sim_.simulate(theta, y);
+  simulate(theta, y);
   transform(y, r);
   for (std::size_t i = 0; i < size_; ++i) r[i] = (r[i] - target_[i]) / scale_[i];
 }
@@ -133,7 +150,7 @@ bool ExperimentResiduals::residuals_and_jacobian(std::span<const double> theta, 
 
 std::vector<ResidualRow> ExperimentResiduals::rows(std::span<const double> theta) const {
   std::vector<std::vector<double>> y;
-  sim_.simulate(theta, y);
+  simulate(theta, y);
   std::vector<double> v(size_);
   transform(y, v);
   std::vector<ResidualRow> rows;

@@ -9,7 +9,9 @@
 // whose phases the fit does not know), the simulated band's, s_b^2 = s_meas^2 + s_sim^2.
 // A joint fit concatenates the experiments' residuals (JointResiduals).
 
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,9 @@ class ExperimentResiduals final : public ResidualModel {
 
  private:
   void transform(const std::vector<std::vector<double>>& y, std::span<double> out) const;
+  // The simulation at theta, from the cache of the last evaluations when it holds it (the
+  // comparison at the estimate reuses the fit's own run).
+  void simulate(std::span<const double> theta, std::vector<std::vector<double>>& y) const;
 
   Experiment e_;
   ResidualKind kind_;
@@ -82,6 +87,12 @@ class ExperimentResiduals final : public ResidualModel {
   std::vector<Band> bands_;
   std::vector<double> target_, scale_;  // measured values and sigmas, in residual order
   std::size_t size_ = 0;
+  struct Cached {
+    std::vector<double> theta;
+    std::vector<std::vector<double>> y;
+  };
+  mutable std::mutex cache_mutex_;
+  mutable std::deque<Cached> cache_;  // the last 2p + 4 simulations
 };
 
 // The experiments' residuals one after the other.
