@@ -1,6 +1,6 @@
 #pragma once
 // Builds the coupled vehicle-track DAE of a run case (the one place where the
-// driver meets model::VehicleTrackSystem, issue 7, model/system/**).
+// driver meets model::VehicleTrackSystem, model/system/**).
 
 #include <functional>
 #include <memory>
@@ -34,6 +34,12 @@ std::unique_ptr<model::DaeSystem> for_integrator(std::unique_ptr<model::DaeSyste
 // static equilibrium) and wraps it as for_integrator() does. ModelError when not built in.
 using SystemMaker = std::function<std::unique_ptr<model::DaeSystem>(const std::string& solver)>;
 SystemMaker system_maker(const io::RunCase& run_case);
+
+// The driver's options of `railflex run` for the case on `system` (its initial time): end time,
+// sampling, transient, solver name, resolved case, inputs and the spectrum channels; out_dir as
+// given. Progress, stop and sample hooks are left to the caller.
+DriverOptions driver_options(const io::RunCase& run_case, const model::DaeSystem& system,
+                             const std::filesystem::path& out_dir);
 
 // Integrator options from the case's [solver] table.
 solvers::IntegratorOptions integrator_options(const io::SolverSettings& solver);
