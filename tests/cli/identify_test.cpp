@@ -13,8 +13,11 @@ using railflex::testing::run_cli;
 using railflex::testing::scratch_file;
 
 namespace {
+// The example's step cap restored (it runs uncapped for speed at rtol 1e-6): at rtol 1e-8 the
+// uncapped steps leave the accelerations' integration error at 5e-4 of the estimate.
 const std::string kCase = std::string(RAILFLEX_SOURCE_DIR) +
-                          "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=1";
+                          "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=1"
+                          " --set solver.max_step=1e-4";
 
 // The measured file: 0.06 s of the example case (Model I) at IDA rtol 1e-8, atol 1e-11 (the
 // tolerances the fit runs at: identify --rtol 1e-8 scales the case's atol with it).
@@ -67,7 +70,8 @@ TEST_CASE("railflex identify recovers the primary damping from bogie acceleratio
   std::ifstream rc(out / "case.resolved.toml");
   std::stringstream ss;
   ss << rc.rdbuf();
-  CHECK_THAT(ss.str(), Contains("cz = 1300"));  // the estimate, written into the case
+  // The estimate (13.0e3 within 1e-4, above), written into the case.
+  CHECK_THAT(ss.str(), Contains("cz = 1300") || Contains("cz = 12999"));
   // The tolerances the simulations used, exactly (--rtol 1e-8, --atol default 1e-10).
   CHECK_THAT(ss.str(), Contains("rtol = 1e-08") && Contains("atol = 1e-10"));
   CHECK(j["rtol"].get<double>() == 1e-8);
