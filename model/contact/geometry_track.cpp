@@ -44,4 +44,12 @@ WheelsetGeometry make_wheelset_geometry(const WheelProfile& wheel, const RailPro
   return g;
 }
 
+RailAxis rail_section_axis(const WheelRailPair& pair, double axis_depth) {
+  // Down the rail's axis from the crown: (sin alpha, -cos alpha) in the profile's (v, h).
+  const double alpha = std::atan(pair.rail->inclination);
+  const double v = pair.rail->axis_top_v + axis_depth * std::sin(alpha);
+  const double h = pair.rail->axis_top_h - axis_depth * std::cos(alpha);
+  return {pair.rail_y + v, -h};
+}
+
 }  // namespace railflex::model

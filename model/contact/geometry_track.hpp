@@ -30,4 +30,15 @@ struct WheelsetGeometry {
 WheelsetGeometry make_wheelset_geometry(const WheelProfile& wheel, const RailProfile& rail,
                                         const TrackGeometry& track);
 
+// The rail section's reference axis in the track frame [m] (docs/track.md, "Rail axis"): the
+// centroid of the inclined section, taken as its shear centre, at |y| from the track centre
+// and z below the top of the rails (z down). The rail's own axis runs through the upright
+// head's highest point (RailProfile::axis_top_v, axis_top_h) and leans with the rail's
+// inclination; the centroid lies axis_depth (rail height - centroid height, from the
+// section) down it. The FE track's rails and the coupling's rail rotation both use it.
+struct RailAxis {
+  double y = 0.0, z = 0.0;
+};
+RailAxis rail_section_axis(const WheelRailPair& pair, double axis_depth);
+
 }  // namespace railflex::model

@@ -1,6 +1,7 @@
 #include "model/profiles/profile.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -114,33 +115,53 @@ RailProfile make_rail_profile(std::string name, const std::vector<double>& y,
                      "or 0.05 (1:20)");
   // Rotate by beta (counter-clockwise in the (y, z-up) plane: the field side rises).
   const double beta = std::atan(target_inclination) - std::atan(data_inclination);
-  const double cb = std::cos(beta), sb = std::sin(beta);
+  std::array<double, 2> axis_top{};
   const std::size_t n = y.size();
-  std::vector<double> u(n), h(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    u[i] = y[i] * cb - z[i] * sb;
-    h[i] = y[i] * sb + z[i] * cb;
-  }
-  if (u.back() < u.front()) {
-    std::reverse(u.begin(), u.end());
-    std::reverse(h.begin(), h.end());
-  }
+  // The points turned by an angle, ordered by increasing lateral coordinate.
+  const auto turned = [&](double angle, std::vector<double>& a, std::vector<double>& b) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    a.resize(n), b.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = y[i] * c - z[i] * s;
+      b[i] = y[i] * s + z[i] * c;
+    }
+    if (a.back() < a.front()) {
+      std::reverse(a.begin(), a.end());
+      std::reverse(b.begin(), b.end());
+    }
+  };
+  std::vector<double> u, h;
+  turned(beta, u, h);
   // Highest point, refined by a parabola through the three highest samples.
-  const std::size_t top =
-      static_cast<std::size_t>(std::max_element(h.begin(), h.end()) - h.begin());
-  double u_top = u[top], h_top = h[top];
-  if (top > 0 && top + 1 < n) {
-    const double x0 = u[top - 1] - u[top], x2 = u[top + 1] - u[top];
-    const double f0 = h[top - 1] - h[top], f2 = h[top + 1] - h[top];
-    // f = a x + b x^2 through (x0, f0), (0, 0), (x2, f2).
-    const double b = (f2 / x2 - f0 / x0) / (x2 - x0), a = f0 / x0 - b * x0;
-    if (b < 0.0) {
-      const double xm = -a / (2.0 * b);
-      if (xm > x0 && xm < x2) {
-        u_top += xm;
-        h_top += a * xm + b * xm * xm;
+  const auto highest = [](const std::vector<double>& a, const std::vector<double>& b) {
+    const std::size_t k =
+        static_cast<std::size_t>(std::max_element(b.begin(), b.end()) - b.begin());
+    double at = a[k], bt = b[k];
+    if (k > 0 && k + 1 < a.size()) {
+      const double x0 = a[k - 1] - a[k], x2 = a[k + 1] - a[k];
+      const double f0 = b[k - 1] - b[k], f2 = b[k + 1] - b[k];
+      // f = c1 x + c2 x^2 through (x0, f0), (0, 0), (x2, f2).
+      const double c2 = (f2 / x2 - f0 / x0) / (x2 - x0), c1 = f0 / x0 - c2 * x0;
+      if (c2 < 0.0) {
+        const double xm = -c1 / (2.0 * c2);
+        if (xm > x0 && xm < x2) {
+          at += xm;
+          bt += c1 * xm + c2 * xm * xm;
+        }
       }
     }
+    return std::array<double, 3>{at, bt, static_cast<double>(k)};
+  };
+  const auto [u_top, h_top, top_index] = highest(u, h);
+  const std::size_t top = static_cast<std::size_t>(top_index);
+  // The upright head (the data turned back by its own inclination): its highest point, in
+  // the inclined frame.
+  {
+    std::vector<double> yu, zu;
+    turned(-std::atan(data_inclination), yu, zu);
+    [[maybe_unused]] const auto [yt, zt, k_up] = highest(yu, zu);
+    const double bt = std::atan(target_inclination), ct = std::cos(bt), st = std::sin(bt);
+    axis_top = {yt * ct - zt * st - u_top, yt * st + zt * ct - h_top};
   }
   for (std::size_t i = 0; i < n; ++i) {
     u[i] -= u_top;
@@ -172,6 +193,8 @@ RailProfile make_rail_profile(std::string name, const std::vector<double>& y,
                           source);
   r.inclination = target_inclination;
   r.gauge_point = gauge;
+  r.axis_top_v = axis_top[0];
+  r.axis_top_h = axis_top[1];
   return r;
 }
 

@@ -34,6 +34,10 @@ struct RailProfile {
   ProfileCurve height;       // h(v) [m]
   double inclination = 0.0;  // cant of the head in `height` (tan; 0.025 = 1:40)
   double gauge_point = 0.0;  // v [m] of the gauge-side point kGaugeDepth below the top (< 0)
+  // Where the rail's own axis meets its head [m]: the highest point of the upright head
+  // (rotated back by the inclination; on the symmetry axis of a symmetric head), in (v, h).
+  // With the inclination it places the rail section (docs/track.md, "Rail axis").
+  double axis_top_v = 0.0, axis_top_h = 0.0;
   // Transverse curvature of the head [1/m], positive = convex: -h''/(1 + h'^2)^(3/2).
   double transverse_curvature(double v) const;
 };
@@ -50,7 +54,7 @@ WheelProfile make_wheel_profile(std::string name, const std::vector<double>& s,
 // atan(target_inclination) - atan(data_inclination) (the field side rises), so
 // a pre-inclined file is never inclined twice; then the origin moves to the
 // highest point, the gauge point is found kGaugeDepth below it, and the steep
-// flanks are cut off.
+// flanks are cut off. The upright head's highest point gives axis_top_v/h.
 RailProfile make_rail_profile(std::string name, const std::vector<double>& y,
                               const std::vector<double>& z, double data_inclination,
                               double target_inclination, const std::string& source);

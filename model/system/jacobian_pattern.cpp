@@ -20,6 +20,7 @@ void CouplingPattern::build(const ContactActiveSet& active) {
   std::vector<std::pair<Index, Index>> e;
   e.reserve(linear_.size() + 4096);
   for (const auto& lin : linear_) e.emplace_back(lin.row, lin.col);
+  for (int i = l.r0; i < l.n; ++i) e.emplace_back(i, i);  // rail loads: d r / d r = I + ...
   std::vector<int> wcols, wrows, wdofs;
   for (int c = 0; c < kContactSlots; ++c) {
     built_for_[static_cast<std::size_t>(c)] = active.active(c);
@@ -31,6 +32,10 @@ void CouplingPattern::build(const ContactActiveSet& active) {
     wcols.clear(), wrows.clear();
     for (int i : vr) wcols.push_back(i), wcols.push_back(l.v(i)), wrows.push_back(l.v(i));
     for (int i = 0; i < 4; ++i) wcols.push_back(l.s(c) + i), wrows.push_back(l.s(c) + i);
+    if (track_)  // the wheel's rail load: the point's pose reads it, its wrench enters it
+      for (int i = 0; i < kRailLoadSize; ++i)
+        wcols.push_back(l.rail_load(slot_wheel(c)) + i),
+            wrows.push_back(l.rail_load(slot_wheel(c)) + i);
     for (int col : wcols)
       for (int row : wrows) e.emplace_back(row, col);
     if (!track_) continue;
@@ -40,12 +45,14 @@ void CouplingPattern::build(const ContactActiveSet& active) {
       for (int col : wcols) e.emplace_back(l.v(d), col);
       for (int row : wrows) e.emplace_back(row, d), e.emplace_back(row, l.v(d));
     }
-    // The contact couples the DOFs of the two nodes of the element under it.
+    // The contact couples the DOFs of the nodes under its load patch: the two of the element
+    // under it, or three where the patch covers a node (TrackModel::rail_point).
     constexpr int nd = kRailNodeDofs;
     for (int node = w.first_node; node < w.last_node; ++node) {
       const int base = (node - w.first_node) * nd;  // window_dofs is node-major
-      for (int a = base; a < base + 2 * nd; ++a)
-        for (int b = base; b < base + 2 * nd; ++b)
+      const int end = std::min(node + 2, w.last_node) - w.first_node + 1;
+      for (int a = base; a < end * nd; ++a)
+        for (int b = base; b < end * nd; ++b)
           e.emplace_back(l.v(wdofs[static_cast<std::size_t>(a)]),
                          wdofs[static_cast<std::size_t>(b)]),
               e.emplace_back(l.v(wdofs[static_cast<std::size_t>(a)]),
@@ -137,6 +144,7 @@ bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet&
     if (k >= 0) values[static_cast<std::size_t>(k)] += v;
   };
   const bool fe_track = l.nt > 0;
+  for (int i = l.r0; i < l.n; ++i) add(i, i, 1.0);  // rail loads r - scale sum(wrench)
   for (int c = 0; c < kContactSlots; ++c) {
     if (!active.active(c)) {
       // Frozen point: d(s - s_frozen)/ds = I.
@@ -162,10 +170,15 @@ bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet&
             -(f1(static_cast<Eigen::Index>(r)) - f0(static_cast<Eigen::Index>(r))) / h);
       for (std::size_t r = 0; r < 4; ++r)
         add(l.s(c) + static_cast<Index>(r), col, (sc.perturbed.g[r] - sc.base.g[r]) / h);
-      if (fe_track)
+      if (fe_track) {
         for (std::size_t r = 0; r < kRailPointDofs; ++r)
           add(l.v(sc.base.rail_dofs[r]), col,
               -(sc.perturbed.rail_forces[r] - sc.base.rail_forces[r]) / h);
+        for (int r = 0; r < kRailLoadSize; ++r)
+          add(l.rail_load(slot_wheel(c)) + r, col,
+              -coupling.rail_load_scale(r) *
+                  (sc.perturbed.rail_wrench(r + 1) - sc.base.rail_wrench(r + 1)) / h);
+      }
       return true;
     };
     for (int i : vr)
@@ -174,8 +187,12 @@ bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet&
       if (!column(l.s(c) + i)) return false;
     if (fe_track) {
       const auto dofs = sc.base.rail_dofs;
-      for (int d : dofs)
+      for (int k = 0; k < sc.base.rail.point.dof_count; ++k) {
+        const int d = dofs[static_cast<std::size_t>(k)];
         if (!column(d) || !column(l.v(d))) return false;
+      }
+      for (int i = 0; i < kRailLoadSize; ++i)
+        if (!column(l.rail_load(slot_wheel(c)) + i)) return false;
     }
   }
   return true;

@@ -27,7 +27,9 @@ StateLayout make_state_layout(const Vehicle& vehicle, int modes_per_wheelset, in
   l.nt = track_dofs;
   l.nq = l.t0 + l.nt;
   l.s0 = 2 * l.nq;
-  l.n = l.s0 + 4 * kContactSlots;
+  l.r0 = l.s0 + 4 * kContactSlots;
+  l.nr = track_dofs > 0 ? kRailLoadSize * kWheels : 0;
+  l.n = l.r0 + l.nr;
   for (int k = 1; k <= kWheelsets; ++k) {
     const auto& b = vehicle.wheelset_dofs(k);
     auto& d = l.rigid[static_cast<std::size_t>(k - 1)];
@@ -52,6 +54,11 @@ std::string variable_name(const StateLayout& l, const Vehicle& vehicle, const Tr
   };
   if (i < l.nq) return qname(i);
   if (i < l.s0) return qname(i - l.nq) + "'";
+  if (i >= l.r0) {
+    static const char* component[] = {"Fy", "Fz", "Mx", "My", "Mz"};
+    return wheel_name((i - l.r0) / kRailLoadSize) + ".rail_load." +
+           component[(i - l.r0) % kRailLoadSize];
+  }
   const int c = (i - l.s0) / 4, p = (i - l.s0) % 4;
   static const char* parameter[] = {"s_w", "theta", "x_r", "s_r"};
   std::string point = ".";

@@ -1,8 +1,10 @@
 #pragma once
 // Where every unknown of the coupled vehicle-track DAE lives (docs/coupled-model.md, "State"):
 //
-//   y = [q, v, s],  q = [vehicle DOFs | modal coordinates of wheelsets 1..4 | FE track DOFs],
-//   v = q',  s = 4 contact-point parameters per contact slot.
+//   y = [q, v, s, r],  q = [vehicle DOFs | modal coordinates of wheelsets 1..4 | FE track DOFs],
+//   v = q',  s = 4 contact-point parameters per contact slot, r (FE track only) = the load of
+//   each wheel on its rail element, kRailLoadSize components per wheel (docs/coupled-model.md,
+//   "A wheel inside a rail element").
 //
 // Wheels are numbered w = 0..7 (w1l, w1r, ..., w4r): wheelset w / 2 + 1, side w % 2 (0 left,
 // 1 right). Each wheel has kPointsPerWheel contact points; point k of wheel w is contact slot
@@ -23,6 +25,10 @@ inline constexpr int kWheels = 2 * kWheelsets;
 inline constexpr int kPointsPerWheel = 3;
 inline constexpr int kContactSlots = kPointsPerWheel * kWheels;
 
+// Rail load components per wheel: Fy, Fz, Mx, My, Mz on the rail axis (the wrench rows 1..5 of
+// TrackModel::add_load; Fx has no rail DOF).
+inline constexpr int kRailLoadSize = 5;
+
 constexpr int contact_slot(int wheel, int point) { return wheel + kWheels * point; }
 constexpr int slot_wheel(int slot) { return slot % kWheels; }
 constexpr int slot_point(int slot) { return slot / kWheels; }
@@ -38,6 +44,8 @@ struct StateLayout {
   int nt = 0;  // FE track DOFs (0 on rigid rails)
   int nq = 0;  // all generalised coordinates
   int s0 = 0;  // index in y of the first contact parameter (= 2 nq)
+  int r0 = 0;  // index in y of the first rail-load unknown (= s0 + 4 kContactSlots)
+  int nr = 0;  // rail-load unknowns (kRailLoadSize kWheels on the FE track, else 0)
   int n = 0;   // unknowns
 
   // Rigid DOFs of each wheelset: lateral y, vertical z, roll, yaw, spin (-1 without the spin
@@ -49,6 +57,8 @@ struct StateLayout {
   int modal(int wheelset, int mode) const { return nv + (wheelset - 1) * nm + mode; }
   int v(int q_index) const { return nq + q_index; }
   int s(int slot) const { return s0 + 4 * slot; }
+  // First rail-load unknown of wheel w (FE track only).
+  int rail_load(int wheel) const { return r0 + kRailLoadSize * wheel; }
   bool is_spin(int q_index) const;
 };
 

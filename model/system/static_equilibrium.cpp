@@ -74,6 +74,9 @@ std::vector<double> start_guess(StaticSolveParts& p, const StaticSolveOptions& o
       throw ModelError("static equilibrium: the FE track stiffness is singular");
     const Eigen::VectorXd qt = ldlt.solve(f.segment(l.t0, l.nt));
     for (int i = 0; i < l.nt; ++i) y[static_cast<std::size_t>(l.t0 + i)] = qt(i);
+    // Each wheel's rail load: the same eighth of the weight (Fz), scaled (rail_load_scale).
+    for (int w = 0; w < kWheels; ++w)
+      y[static_cast<std::size_t>(l.rail_load(w) + 1)] = p.coupling.rail_load_scale(1) * wrench(2);
     double mean = 0;
     std::array<double, kWheelsets> under{};
     for (int w = 0; w < kWheels; ++w) {
@@ -111,8 +114,8 @@ std::vector<double> start_guess(StaticSolveParts& p, const StaticSolveOptions& o
   return y;
 }
 
-// The static problem in the unknowns x = (q without the spin DOFs, s), equations their v-rows
-// and the g rows of the full residual.
+// The static problem in the unknowns x = (q without the spin DOFs, s, the rail loads r on the
+// FE track), equations their v-rows, the g rows and the rail-load rows of the full residual.
 class StaticProblem final : public NewtonProblem {
  public:
   StaticProblem(StaticSolveParts& p, std::vector<double>& y, double force_scale,
@@ -176,7 +179,7 @@ class StaticProblem final : public NewtonProblem {
   }
   std::uint64_t structure_revision() const override { return p_.pattern.revision(); }
   double norm(const Eigen::VectorXd& r) const override {
-    const int ns = 4 * kContactSlots;
+    const int ns = p_.layout.n - p_.layout.s0;  // contact parameters and rail loads [m]
     return std::sqrt(r.head(size() - ns).squaredNorm() / (fscale_ * fscale_) +
                      r.tail(ns).squaredNorm() / (lscale_ * lscale_));
   }

@@ -80,15 +80,33 @@ SystemOutputs::SystemOutputs(const StateLayout& layout, const WheelRailCoupling&
           [i, acc](const Frame&) { return i >= 0 ? (*acc)(i) : 0.0; });
     }
   }
-  // Rail crown under the first wheelset: FE deflection (if any) plus irregularity.
+  // Rail crown under the first wheelset, at the wheel's (most loaded) contact point: FE
+  // deflection (if any) plus irregularity. The pose carries the section's displacement
+  // rotated about the track origin (vertical = w - y_c phi, lateral = v + z_c phi,
+  // wheel_rail_coupling.cpp); the material point p = (y_p, z_p) of the rail surface moves by
+  // (v - phi (z_p - z_c), w + phi (y_p - y_c)) = (lateral - phi z_p, vertical + phi y_p).
   for (int w = 0; w < 2; ++w) {
     const std::string p = wheel_name(w) + "_rail_";
     const auto W = static_cast<std::size_t>(w);
-    add(p + "z", "m", [W](const Frame& f) {
-      return f.rail_ok[W] ? f.rail_first_wheelset[W].pose.vertical : kNan;
+    const WheelRailPair* pr = &coupling.pair(w);
+    const double sg = wheel_side(w) ? 1.0 : -1.0;
+    auto surface = [W, pr, sg](const Frame& f, double& yp, double& zp) {
+      if (!f.rail_ok[W] || !f.wheel[W].ok) return false;
+      const double sr = f.wheel[W].main.y_rail;
+      yp = sg * (pr->rail_y + sr), zp = -pr->rail->height.value(sr);
+      return true;
+    };
+    add(p + "z", "m", [W, surface](const Frame& f) {
+      double yp = 0, zp = 0;
+      if (!surface(f, yp, zp)) return kNan;
+      const RailPose& r = f.rail_first_wheelset[W].pose;
+      return r.vertical + r.torsion * yp;
     });
-    add(p + "y", "m", [W](const Frame& f) {
-      return f.rail_ok[W] ? f.rail_first_wheelset[W].pose.lateral : kNan;
+    add(p + "y", "m", [W, surface](const Frame& f) {
+      double yp = 0, zp = 0;
+      if (!surface(f, yp, zp)) return kNan;
+      const RailPose& r = f.rail_first_wheelset[W].pose;
+      return r.lateral - r.torsion * zp;
     });
   }
   // Per point: contact angle of point 0, normal force of the extra points, number of active
@@ -165,6 +183,13 @@ double SystemOutputs::energy(double t, std::span<const double> y) const {
     if (coupling_.evaluate(t, y, c, eval_) && eval_.state.gap < 0)
       e += 0.4 * eval_.state.c_hertz * std::pow(-eval_.state.gap, 2.5);
   }
+  // FE track: the loaded elements' own strain energy 1/2 W^T C W under each wheel's rail load.
+  if (layout_.nr > 0)
+    for (int w = 0; w < kWheels; ++w) {
+      RailUnderWheel ru;
+      if (coupling_.rail_under_wheel(t, y, w, ru))
+        e += 0.5 * ru.load.dot(ru.compliance.c * ru.load);
+    }
   return e;
 }
 

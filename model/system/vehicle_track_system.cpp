@@ -20,6 +20,10 @@ std::unique_ptr<TrackModel> make_track(const SystemConfig& c, const TrackWindowS
   if (c.track.kind != TrackKind::kFlexible) return nullptr;
   TrackParams p = c.track.params;
   p.sleeper_count = window.sleepers();  // a moving window: as many as the window needs
+  // The rails lie where the contact geometry puts the section centroid of the inclined rail
+  // (one definition for the track and the coupling, docs/track.md "Rail axis"); the track
+  // file's half_spacing serves track-only studies.
+  p.rail_half_spacing = coupled_rail_axis(c).y;
   if (window.moving()) p.ends.length = c.track.window_end_zone;
   return std::make_unique<TrackModel>(p);
 }
@@ -146,7 +150,11 @@ bool VehicleTrackSystem::Impl::residual(double t, std::span<const double> y,
   rv -= linear.gravity;
   if (with_external) rv -= linear.external;
   // Contact: f_c on the wheelset DOFs, modes and rail DOFs; g(t, q, s) = 0 for the active
-  // points, s - s_frozen = 0 for the frozen ones (docs/coupled-model.md, "Contact events").
+  // points, s - s_frozen = 0 for the frozen ones (docs/coupled-model.md, "Contact events");
+  // on the FE track the rail loads r - scale sum(wrenches of the wheel's active points) = 0
+  // (docs/coupled-model.md, "A wheel inside a rail element").
+  for (int i = layout.r0; i < layout.n; ++i)
+    res[static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
   for (int c = 0; c < kContactSlots; ++c) {
     double* gc = res.data() + layout.s(c);
     if (!active.active(c)) {
@@ -162,10 +170,14 @@ bool VehicleTrackSystem::Impl::residual(double t, std::span<const double> y,
     const auto& vr = layout.force_rows[static_cast<std::size_t>(wheel_wheelset(slot_wheel(c)) - 1)];
     for (std::size_t i = 0; i < vr.size(); ++i)
       rv(vr[i]) -= eval.wheelset_forces(static_cast<Eigen::Index>(i));
-    if (track)
+    if (track) {
       for (int i = 0; i < kRailPointDofs; ++i)
         rv(eval.rail_dofs[static_cast<std::size_t>(i)]) -=
             eval.rail_forces[static_cast<std::size_t>(i)];
+      double* rr = res.data() + layout.rail_load(slot_wheel(c));
+      for (int i = 0; i < kRailLoadSize; ++i)
+        rr[i] -= coupling.rail_load_scale(i) * eval.rail_wrench(i + 1);
+    }
   }
   return true;
 }

@@ -15,6 +15,12 @@ using Vec3 = Eigen::Vector3d;
 Vec3 to_vec(const wheelset::Vec3& a) { return {a[0], a[1], a[2]}; }
 }  // namespace
 
+RailAxis coupled_rail_axis(const SystemConfig& c) {
+  const WheelsetGeometry g = make_wheelset_geometry(c.wheel_profile, c.rail_profile, c.geometry);
+  const RailSection& r = c.track.params.rail;
+  return rail_section_axis(g.right, r.height - r.centroid_height);
+}
+
 WheelRailCoupling::WheelRailCoupling(const SystemConfig& config, const StateLayout& layout,
                                      const SelectedModes& modes, const TrackModel* track,
                                      const TrackWindowState& window,
@@ -29,8 +35,11 @@ WheelRailCoupling::WheelRailCoupling(const SystemConfig& config, const StateLayo
       start_position_(config.start_position),
       speed_(config.speed),
       estar_(effective_modulus(config.contact.youngs_modulus, config.contact.poisson_ratio)) {
-  if (track_)
-    rail_drop_ = config.track.params.rail.height - config.track.params.rail.centroid_height;
+  if (track_) {
+    const RailSection& r = config.track.params.rail;
+    axis_ = rail_section_axis(geometry_.right, r.height - r.centroid_height);
+    load_scale_ = track_->load_compliance_scale();
+  }
 }
 
 bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, int wheel,
@@ -47,21 +56,24 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
     rail.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
   }
   const double sg = side ? 1.0 : -1.0;
-  const double rail_y = pair(wheel).rail_y;
   if (!track_) {
     out.velocity.setZero();
-    out.axis = Vec3(0.0, sg * rail_y + rail.lateral, rail.vertical);
+    out.axis = Vec3(0.0, sg * pair(wheel).rail_y + rail.lateral, rail.vertical);
     return true;
   }
   RailPoint& p = out.point;
-  if (!track_->rail_point(side ? Rail::right : Rail::left, x - window_.origin(), p, layout_.t0))
+  if (!track_->rail_point(side ? Rail::right : Rail::left, x - window_.origin(), p, layout_.t0,
+                          kLoadPatchHalfLength))
     return false;
   // Section pose (v, w, roll, pitch, yaw) = h q and its velocity h q' at x
-  // (model/track/track_model.hpp). The surface slopes are the section rotations (yaw = dy/dx,
-  // -pitch = dz/dx of the bending rotation): they are nodal DOFs, hence continuous as the
-  // wheel crosses a node, whereas the interpolated dw/dx of a Timoshenko element jumps by the
-  // shear-strain difference (~1e-4 under a wheel load), which would make s jump. The torsion
-  // rate d(roll)/dx (piecewise constant) is neglected over the patch (|x_r| ~ mm).
+  // (model/track/track_model.hpp), plus the loaded element's own deflection C W under the
+  // wheel's rail load W (the rail-load unknowns) and its material rate V rate W (a load
+  // moving through the element; docs/coupled-model.md, "A wheel inside a rail element").
+  // The surface slopes are the section rotations (yaw = dy/dx, -pitch = dz/dx of the bending
+  // rotation): they are nodal DOFs, hence continuous as the wheel crosses a node, whereas the
+  // interpolated dw/dx of a Timoshenko element jumps by the shear-strain difference (~1e-4
+  // under a wheel load), which would make s jump. The torsion rate d(roll)/dx (piecewise
+  // constant) is neglected over the patch (|x_r| ~ mm).
   double pose[6] = {0, 0, 0, 0, 0, 0}, rate[6] = {0, 0, 0, 0, 0, 0};
   const double* q = y.data();
   const double* v = y.data() + layout_.nq;
@@ -70,19 +82,29 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
     const double vi = v[p.dofs[static_cast<std::size_t>(i)]];
     for (int r = 1; r < 6; ++r) pose[r] += p.h(r, i) * qi, rate[r] += p.h(r, i) * vi;
   }
+  out.load.setZero();
+  const double* rl = y.data() + layout_.rail_load(wheel);
+  for (int i = 0; i < kRailLoadSize; ++i) out.load(i + 1) = rl[i] / load_scale_(i + 1);
+  track_->load_compliance(p, out.compliance);
+  for (int r = 1; r < 6; ++r)
+    for (int c = 1; c < 6; ++c) {
+      pose[r] += out.compliance.c(r, c) * out.load(c);
+      rate[r] += speed_ * out.compliance.rate(r, c) * out.load(c);
+    }
   // The contact geometry rotates the rail profile by the torsion tau about the track's x axis
   // (y = z = 0, model/contact/contact_point.cpp); the FE section turns about its own axis at
-  // c = (y_c, z_c) = (+-rail_y, rail_drop) (z down, crown at z = 0). Rotation about c =
-  // rotation about the origin + the translation (tau z_c, -tau y_c) (docs/coupled-model.md).
-  const double yc = sg * rail_y;
-  rail.lateral += pose[1] + rail_drop_ * pose[3];
+  // c = (y_c, z_c) = (+-axis.y, axis.z) (z down, rail top at z = 0; docs/track.md, "Rail
+  // axis"). Rotation about c = rotation about the origin + the translation (tau z_c,
+  // -tau y_c) (docs/coupled-model.md).
+  const double yc = sg * axis_.y, zc = axis_.z;
+  rail.lateral += pose[1] + zc * pose[3];
   rail.vertical += pose[2] - yc * pose[3];
   rail.torsion += pose[3];
   rail.lateral_slope += pose[5];
   rail.vertical_slope -= pose[4];
   for (int r = 0; r < 6; ++r) out.velocity(r) = rate[r];
-  out.axis = Vec3(0.0, sg * rail_y + rail.lateral - rail_drop_ * rail.torsion,
-                  rail_drop_ + rail.vertical + sg * rail_y * rail.torsion);
+  out.axis =
+      Vec3(0.0, yc + rail.lateral - zc * rail.torsion, zc + rail.vertical + yc * rail.torsion);
   return true;
 }
 
@@ -153,7 +175,7 @@ bool WheelRailCoupling::evaluate(double t, std::span<const double> y, int slot,
   e1.normalize();
   const Vec3 e2 = nrm.cross(e1);
   // Creepages (Kalker 1990 sec. 1.4): wheel and rail material point velocities. The rail
-  // section rotates about its axis (rail_drop below the crown, under the profile origin);
+  // section rotates about its axis (the section centroid, rail_axis());
   // the irregularity is fixed geometry (no material velocity). Rigid rails are at rest.
   const Vec3 centre(0.0, py, pz - pr.r0);
   const Vec3 arm = cp.wheel_point - centre;
@@ -209,7 +231,7 @@ bool WheelRailCoupling::evaluate(double t, std::span<const double> y, int slot,
     // loads, model/track/track_model.hpp add_load).
     const Vec3 fr = -force;
     const Vec3 mr = (cp.rail_point - ru.axis).cross(fr) - moment;
-    Vector6d wrench;
+    Vector6d& wrench = out.rail_wrench;
     wrench << fr, mr;
     for (int i = 0; i < kRailPointDofs; ++i) {
       out.rail_forces[static_cast<std::size_t>(i)] = ru.point.h.col(i).dot(wrench);

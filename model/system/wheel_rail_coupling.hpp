@@ -4,7 +4,8 @@
 //   1. wheel pose: the wheelset's rigid pose plus the rim motion of its modes at the contact
 //      section, u = sum_j eta_j Phi_j^rim (Zhong et al. 2016, sec. 2.2, the "dummy" wheel);
 //   2. rail pose: the FE rail section under the wheel (moving-load interpolation,
-//      model/track/track_model.hpp) plus the irregularity offsets;
+//      model/track/track_model.hpp, plus the loaded element's own compliance under the wheel's
+//      rail load r, an algebraic unknown) plus the irregularity offsets;
 //   3. geometry: g(q, s) = 0 gives the contact point and normal (Shabana et al. 2008, sec. 4);
 //   4. forces: Hertz N = C_H delta^(3/2) (Johnson 1985, sec. 4.2) on the penetration; the
 //      creep law on the creepages of the wheel and rail material points (Kalker 1990);
@@ -48,8 +49,12 @@ struct WheelContactState {
 // and on the FE track the interpolation and the section velocity.
 struct RailUnderWheel {
   RailPose pose;
-  RailPoint point;                                 // FE track only
-  Vector6d velocity = Vector6d::Zero();            // section velocity h v (FE track only)
+  RailPoint point;  // FE track only
+  // FE track only: the section velocity h v + V rate W, the wheel's rail load W (wrench on
+  // the rail axis, from the rail-load unknowns) and the element's compliance under it.
+  Vector6d velocity = Vector6d::Zero();
+  Vector6d load = Vector6d::Zero();
+  LoadCompliance compliance;
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // the rail's rotation axis, track frame [m]
 };
 
@@ -62,11 +67,24 @@ struct ContactEvaluation {
   // Generalised rail forces on the rail DOFs of the element under the wheel (FE track).
   std::array<double, kRailPointDofs> rail_forces{};
   std::array<int, kRailPointDofs> rail_dofs{};
+  // The point's load on the rail: the wrench (Fx, Fy, Fz, Mx, My, Mz) on the rail axis whose
+  // h^T is rail_forces (FE track).
+  Vector6d rail_wrench = Vector6d::Zero();
   WheelContactState state;
   PoseVector pose = PoseVector::Zero();  // the contact geometry's pose vector
   RailUnderWheel rail;
   explicit ContactEvaluation(int force_rows = 0) : wheelset_forces(force_rows) {}
 };
+
+// Half-length [m] of the line load by which a wheel loads its FE rail (TrackModel::rail_point):
+// CHOSEN 5 mm, the longitudinal semi-axis a of the Hertz patch of a 60-80 kN wheel load on
+// S1002/60E1 (a = 5-7 mm, Johnson 1985 sec. 4.2); the line load of an elliptic Hertz
+// pressure distribution is 3/(4a) (1 - s^2/a^2).
+inline constexpr double kLoadPatchHalfLength = 0.005;
+
+// The rail axis of the coupled model (the contact geometry's profile placement and the rail
+// section's centroid depth): the FE track's rails lie at its |y| (vehicle_track_system.cpp).
+RailAxis coupled_rail_axis(const SystemConfig& config);
 
 class WheelRailCoupling {
  public:
@@ -100,8 +118,13 @@ class WheelRailCoupling {
   // Spin of the free-rolling wheelset: V / spin_radius (refined by the static solve).
   double spin_radius() const { return spin_radius_; }
   void set_spin_radius(double r) { spin_radius_ = r; }
-  // Rail crown to the rail's rotation axis (section centroid) [m]; 0 on rigid rails.
-  double rail_drop() const { return rail_drop_; }
+  // The rail section's axis (centroid, docs/track.md "Rail axis"): |y| and depth below the
+  // rail top [m].
+  const RailAxis& rail_axis() const { return axis_; }
+  // FE track: rail-load unknown i of a wheel (0..4 = Fy, Fz, Mx, My, Mz) = scale(i) x the
+  // load component [N, N m]; scale(i) is the loaded element's compliance at its midpoint, so
+  // the unknowns are the element's own deflection there [m, rad] (tolerances as for q).
+  double rail_load_scale(int i) const { return load_scale_(i + 1); }
 
  private:
   const SystemConfig& cfg_;
@@ -113,7 +136,8 @@ class WheelRailCoupling {
   std::array<double, kWheelsets> x_offset_{};
   double start_position_ = 0, speed_ = 0;
   double estar_ = 0;
-  double rail_drop_ = 0;
+  RailAxis axis_;
+  Vector6d load_scale_ = Vector6d::Ones();
   double spin_radius_ = 0;
 };
 

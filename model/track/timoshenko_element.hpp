@@ -44,6 +44,35 @@ Eigen::Matrix4d timoshenko_stiffness(const BeamPlane& p, double length);
 // shape functions (4-point Gauss, exact for the degree-6 integrand).
 Eigen::Matrix4d timoshenko_mass(const BeamPlane& p, double length);
 
+// The loaded element's own deflection at an interior load point x = a (b = L - a), the part a
+// 2-node element cannot represent: with both nodes held, a force F and a moment M at a
+// displace the section there by [w; theta] = g [F; M] (theta the element's rotation DOF).
+// g = (K1_bb(a) + K2_aa(b))^-1, the stiffness at a of the two sub-elements [0, a] and [a, L]:
+// as both are exact for the static Timoshenko beam (Euler-Bernoulli: kga = inf), g is the
+// clamped-clamped beam's exact compliance at a (P a^3 b^3 / (3 EI L^3) + P a b / (kGA L) for
+// the deflection under a force), and the exact static deflection at a of an element with
+// its nodes displaced is the nodal interpolation plus g [F; M] (static condensation of a
+// node at a). For a load moving at speed V along +x:
+//   dg_da   the change of g with the load's place;
+//   rate    the material rate of the bubble field at the load point per unit speed:
+//           dg_da minus the field's mean slope either side of a (the field is kinked at a
+//           load), so the section under the load moves at V rate [F; M] (+ g d[F; M]/dt).
+// Reciprocity (Maxwell-Betti) gives rate + rate^T = dg_da. a is clamped to [1e-6 L,
+// (1 - 1e-6) L]: g -> 0 at the nodes, rate stays finite.
+struct ElementBubble {
+  Eigen::Matrix2d g = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d dg_da = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d rate = Eigen::Matrix2d::Zero();
+};
+ElementBubble bending_bubble(const BeamPlane& p, double length, double a);
+
+// The same for the linear torsion element (a point torque T at a): g = a b / (G J L),
+// dg_da = (b - a) / (G J L), rate = (b - a) / (2 G J L).
+struct TorsionBubble {
+  double g = 0.0, dg_da = 0.0, rate = 0.0;
+};
+TorsionBubble torsion_bubble(double gj, double length, double a);
+
 // St Venant torsion, linear interpolation: K = G J / L [1 -1; -1 1],
 // M = rho I_p L / 6 [2 1; 1 2].
 Eigen::Matrix2d torsion_stiffness(double gj, double length);

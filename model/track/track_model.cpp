@@ -14,6 +14,9 @@ namespace railflex::model {
 struct TrackModel::Matrices {
   SparseMatrixD m, c, k;
   double phi_vertical = 0.0, phi_lateral = 0.0;  // element shear parameters
+  BeamPlane vertical, lateral;                   // as the elements were built
+  double gj = 0.0;
+  Vector6d compliance_scale = Vector6d::Ones();
 };
 
 namespace {
@@ -77,11 +80,13 @@ TrackModel::TrackModel(const TrackParams& params)
   }
   m_->phi_vertical = shear_parameter(pv, le);
   m_->phi_lateral = shear_parameter(pl, le);
+  m_->vertical = pv, m_->lateral = pl;
   const Eigen::Matrix4d kv = timoshenko_stiffness(pv, le), mv = timoshenko_mass(pv, le);
   const Eigen::Matrix4d kl = timoshenko_stiffness(pl, le), ml = timoshenko_mass(pl, le);
   const double gmod = p.rail.youngs_modulus / (2.0 * (1.0 + p.rail.poisson_ratio));
   const double rho = p.rail.mass_per_length / p.rail.area;
-  const Eigen::Matrix2d kt = torsion_stiffness(gmod * p.rail.torsion_constant, le);
+  m_->gj = gmod * p.rail.torsion_constant;
+  const Eigen::Matrix2d kt = torsion_stiffness(m_->gj, le);
   const Eigen::Matrix2d mt = torsion_mass(rho * p.rail.polar_moment, le);
 
   Triplets tm, tc, tk;
@@ -177,6 +182,12 @@ TrackModel::TrackModel(const TrackParams& params)
   m_->m.makeCompressed();
   m_->c.makeCompressed();
   m_->k.makeCompressed();
+
+  RailPoint mid;
+  rail_point(Rail::left, 0.5 * le, mid);
+  LoadCompliance lc;
+  load_compliance(mid, lc);
+  for (int i = 1; i < 6; ++i) m_->compliance_scale(i) = lc.c(i, i);
 }
 
 TrackModel::~TrackModel() = default;
@@ -198,52 +209,140 @@ double TrackModel::rigid_mass_y() const {
   return 2.0 * p.rail.mass_per_length * layout_.rail_length() + p.sleeper_count * p.sleeper_mass;
 }
 
-bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset) const noexcept {
-  const double len = layout_.rail_length();
-  const double le = layout_.element_length();
-  if (!(x >= 0.0 && x <= len)) return false;
-  int e = static_cast<int>(x / le);
-  e = std::clamp(e, 0, layout_.rail_element_count() - 1);
-  const double xi = std::clamp((x - e * le) / le, 0.0, 1.0);
-  p.rail = rail;
-  p.element = e;
-  p.xi = xi;
-  for (int node = 0; node < 2; ++node)
-    for (int d = 0; d < kRailNodeDofs; ++d)
-      p.dofs[kRailNodeDofs * node + d] =
-          dof_offset + layout_.rail_dof(rail, e + node, static_cast<RailDof>(d));
+namespace {
+// 3-point Gauss-Legendre on [-1, 1].
+constexpr double kGaussX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+constexpr double kGaussW[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+}  // namespace
 
-  Eigen::Vector4d nwv, ntv, nwl, ntl;
+void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p) const noexcept {
+  const double le = layout_.element_length();
+  Eigen::Vector4d nwv, ntv, nwl, ntl, dwv, dtv, dwl, dtl;
   timoshenko_shape(m_->phi_vertical, le, xi, nwv, ntv);
   timoshenko_shape(m_->phi_lateral, le, xi, nwl, ntl);
+  timoshenko_shape_dx(m_->phi_vertical, le, xi, dwv, dtv);
+  timoshenko_shape_dx(m_->phi_lateral, le, xi, dwl, dtl);
   constexpr int y = static_cast<int>(RailDof::y), z = static_cast<int>(RailDof::z);
   constexpr int roll = static_cast<int>(RailDof::roll);
   constexpr int tz = static_cast<int>(RailDof::dz_dx), ty = static_cast<int>(RailDof::dy_dx);
   constexpr int b = kRailNodeDofs;
-  const std::array<int, 4> lat{y, ty, b + y, b + ty}, vert{z, tz, b + z, b + tz};
+  const int o = slot * kRailNodeDofs;  // the element's first node in p
+  const std::array<int, 4> lat{o + y, o + ty, o + b + y, o + b + ty},
+      vert{o + z, o + tz, o + b + z, o + b + tz};
+  for (int k = 0; k < 4; ++k) {
+    p.h(1, lat[k]) += weight * nwl(k);   // v
+    p.h(2, vert[k]) += weight * nwv(k);  // w
+    p.h(4, vert[k]) -= weight * ntv(k);  // pitch = -dw/dx (rotation about y, z down)
+    p.h(5, lat[k]) += weight * ntl(k);   // yaw = dv/dx
+    p.dh_dx(1, lat[k]) += weight * dwl(k);
+    p.dh_dx(2, vert[k]) += weight * dwv(k);
+    p.dh_dx(4, vert[k]) -= weight * dtv(k);
+    p.dh_dx(5, lat[k]) += weight * dtl(k);
+  }
+  p.h(3, o + roll) += weight * (1.0 - xi);
+  p.h(3, o + b + roll) += weight * xi;
+  p.dh_dx(3, o + roll) -= weight / le;
+  p.dh_dx(3, o + b + roll) += weight / le;
+}
+
+bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset,
+                            double patch) const noexcept {
+  const double len = layout_.rail_length();
+  const double le = layout_.element_length();
+  if (!(x >= 0.0 && x <= len)) return false;
+  const int last_element = layout_.rail_element_count() - 1;
+  auto element_of = [&](double xx) {
+    return std::clamp(static_cast<int>(xx / le), 0, last_element);
+  };
+  const int e = element_of(x);
+  p.rail = rail;
+  p.element = e;
+  p.xi = std::clamp((x - e * le) / le, 0.0, 1.0);
+  p.patch = std::clamp(patch, 0.0, 0.45 * le);
+  // The nodes: those of the element under x and the next (or, at the rail's end, the one
+  // before); a patch over a node spans the elements either side of it.
+  const double eps = p.patch;
+  int first = e;
+  int straddle = -1;  // the node inside the patch, if any
+  if (eps > 0.0) {
+    const int near = static_cast<int>(std::lround(x / le));
+    if (std::abs(x - near * le) < eps && near > 0 && near < layout_.rail_node_count() - 1)
+      straddle = near, first = near - 1;
+  }
+  first = std::min(first, layout_.rail_node_count() - 3);
+  p.first_node = first;
+  p.dof_count = (straddle >= 0 ? 3 : 2) * kRailNodeDofs;
+  for (int node = 0; node < 3; ++node)
+    for (int d = 0; d < kRailNodeDofs; ++d)
+      p.dofs[static_cast<std::size_t>(kRailNodeDofs * node + d)] =
+          dof_offset + layout_.rail_dof(rail, first + node, static_cast<RailDof>(d));
+  if (first != e) {  // the two used nodes must be the first ones in p.dofs
+    if (straddle < 0) p.dof_count = 3 * kRailNodeDofs;
+  }
   p.h.setZero();
-  for (int k = 0; k < 4; ++k) {
-    p.h(1, lat[k]) = nwl(k);    // v
-    p.h(2, vert[k]) = nwv(k);   // w
-    p.h(4, vert[k]) = -ntv(k);  // pitch = -dw/dx (rotation about y, z down)
-    p.h(5, lat[k]) = ntl(k);    // yaw = dv/dx
-  }
-  p.h(3, roll) = 1.0 - xi;
-  p.h(3, b + roll) = xi;
-  Eigen::Vector4d dwv, dtv, dwl, dtl;
-  timoshenko_shape_dx(m_->phi_vertical, le, xi, dwv, dtv);
-  timoshenko_shape_dx(m_->phi_lateral, le, xi, dwl, dtl);
   p.dh_dx.setZero();
-  for (int k = 0; k < 4; ++k) {
-    p.dh_dx(1, lat[k]) = dwl(k);
-    p.dh_dx(2, vert[k]) = dwv(k);
-    p.dh_dx(4, vert[k]) = -dtv(k);
-    p.dh_dx(5, lat[k]) = dtl(k);
+  if (eps == 0.0) {
+    point_h(p.xi, e - first, 1.0, p);
+    return true;
   }
-  p.dh_dx(3, roll) = -1.0 / le;
-  p.dh_dx(3, b + roll) = 1.0 / le;
+  // The load spread over [x - eps, x + eps] as the Hertz line load of a patch of half-length
+  // eps, w(s) = 3 / (4 eps) (1 - s^2 / eps^2): h = int w(s) h_point(x + s) ds, by 3-point
+  // Gauss on each side of a node inside the patch (exact: w h_point is of degree 5 there).
+  const double cuts[3] = {x - eps, straddle >= 0 ? straddle * le : x + eps, x + eps};
+  for (int piece = 0; piece < (straddle >= 0 ? 2 : 1); ++piece) {
+    const double a = cuts[piece], b = cuts[piece + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    const int ep = element_of(mid);
+    for (int g = 0; g < 3; ++g) {
+      const double xg = mid + half * kGaussX[g], sg = (xg - x) / eps;
+      const double w = kGaussW[g] * half * 0.75 / eps * (1.0 - sg * sg);
+      point_h(std::clamp((xg - ep * le) / le, 0.0, 1.0), ep - first, w, p);
+    }
+  }
   return true;
 }
+
+void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const noexcept {
+  const double le = layout_.element_length();
+  out.c.setZero();
+  out.rate.setZero();
+  // Bending planes: element DOFs (w, theta) -> pose rows. Vertical: (w, pitch = -theta_z),
+  // lateral: (v, yaw = theta_y); the wrench enters the element DOFs by the same map
+  // transposed (add_load), so the pose compliance is P g P^T.
+  auto add_at = [&](double a, double weight) {
+    auto plane = [&](const BeamPlane& bp, int rw, int rt, double sign) {
+      const ElementBubble b = bending_bubble(bp, le, a);
+      const int r[2] = {rw, rt};
+      const double s[2] = {1.0, sign};
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+          out.c(r[i], r[j]) += weight * s[i] * s[j] * b.g(i, j);
+          out.rate(r[i], r[j]) += weight * s[i] * s[j] * b.rate(i, j);
+        }
+    };
+    plane(m_->vertical, 2, 4, -1.0);
+    plane(m_->lateral, 1, 5, 1.0);
+    const TorsionBubble t = torsion_bubble(m_->gj, le, a);
+    out.c(3, 3) += weight * t.g;
+    out.rate(3, 3) += weight * t.rate;
+  };
+  const double x = (p.element + p.xi) * le, eps = p.patch;
+  if (eps == 0.0) return add_at(p.xi * le, 1.0);
+  // A patch load: the point quantities averaged with the patch's line load (the elements
+  // alike, so a part beyond a node is the next element's), as the interpolation above.
+  const int near = static_cast<int>(std::lround(x / le));
+  const bool straddle = std::abs(x - near * le) < eps;
+  const double cuts[3] = {x - eps, straddle ? near * le : x + eps, x + eps};
+  for (int piece = 0; piece < (straddle ? 2 : 1); ++piece) {
+    const double a = cuts[piece], b = cuts[piece + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    const double e0 = std::floor(mid / le) * le;
+    for (int g = 0; g < 3; ++g) {
+      const double xg = mid + half * kGaussX[g], sg = (xg - x) / eps;
+      add_at(std::clamp(xg - e0, 0.0, le), kGaussW[g] * half * 0.75 / eps * (1.0 - sg * sg));
+    }
+  }
+}
+
+const Vector6d& TrackModel::load_compliance_scale() const { return m_->compliance_scale; }
 
 Vector6d TrackModel::section(const RailPoint& p,
                              const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {

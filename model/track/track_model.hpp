@@ -35,12 +35,16 @@ namespace railflex::model {
 using SparseMatrixD = Eigen::SparseMatrix<double, 0, int>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// Interpolation at one point of one rail: 2 nodes x 5 DOFs.
-inline constexpr int kRailPointDofs = 2 * kRailNodeDofs;
+// Interpolation at one point of one rail: up to 3 nodes x 5 DOFs (a load spread over a patch
+// that covers a node reaches the elements either side of it; a point load, 2 nodes).
+inline constexpr int kRailPointDofs = 3 * kRailNodeDofs;
 struct RailPoint {
   Rail rail = Rail::left;
-  int element = -1;                        // rail element containing x (nodes element, element + 1)
-  double xi = 0.0;                         // local coordinate in [0, 1]
+  int element = -1;                        // rail element containing x
+  double xi = 0.0;                         // local coordinate of x in it, [0, 1]
+  double patch = 0.0;                      // half-length of the load patch [m] (0: a point)
+  int first_node = 0;                      // the nodes first_node, +1, +2 (dofs node-major)
+  int dof_count = 2 * kRailNodeDofs;       // dofs[0 .. dof_count) carry weight; the rest are 0
   std::array<int, kRailPointDofs> dofs{};  // layout() indices + dof_offset
   // Rows: u (always 0: no axial DOF), v, w, roll, pitch = -dz_dx, yaw = dy_dx.
   Eigen::Matrix<double, 6, kRailPointDofs> h = Eigen::Matrix<double, 6, kRailPointDofs>::Zero();
@@ -48,6 +52,18 @@ struct RailPoint {
   // contact Jacobian with respect to x and for convective terms (V dpose/dx).
   // Row w gives dw/dx (for Timoshenko dw/dx = -pitch + shear strain).
   Eigen::Matrix<double, 6, kRailPointDofs> dh_dx = Eigen::Matrix<double, 6, kRailPointDofs>::Zero();
+};
+
+// The loaded element's own compliance at a rail point (docs/track.md, "A load inside an
+// element"): a wrench w = (Fx, Fy, Fz, Mx, My, Mz) on the rail axis at the point makes the
+// section pose there h q + c w, the exact static deflection of the rail between its nodes
+// (the 2-node element's interpolation alone misses the element's own deflection under the
+// load: T a b / (G J L) in torsion, P a^3 b^3 / (3 EI L^3) + P a b / (kGA L) in bending);
+// a load moving at V along +x adds V rate w to the section's material velocity there.
+// Row and column order as in RailPoint::h (u, v, w, roll, pitch, yaw); u is zero.
+struct LoadCompliance {
+  Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 6> rate = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 // The rail nodes [first_node, last_node] around a position; the window is valid
@@ -79,7 +95,19 @@ class TrackModel {
   // Fills p for the point x on rail, 0 <= x <= rail_length(); false (p
   // untouched) if x lies outside the rail. Allocation-free. dof_offset is added
   // to every index, for a track block embedded at that offset in a larger system.
-  bool rail_point(Rail rail, double x, RailPoint& p, int dof_offset = 0) const noexcept;
+  // patch > 0: the load (and the pose it reads) spread over [x - patch, x + patch] as the
+  // line load of a Hertz patch of that half-length, 3/(4 patch) (1 - s^2/patch^2) (at most
+  // 0.45 element lengths): its nodal loads then change smoothly as it crosses a node
+  // (docs/track.md, "A load inside an element").
+  bool rail_point(Rail rail, double x, RailPoint& p, int dof_offset = 0,
+                  double patch = 0.0) const noexcept;
+
+  // The loaded element's compliance at p (filled by rail_point; for a patch, the point
+  // compliance averaged with the patch's line load). Allocation-free.
+  void load_compliance(const RailPoint& p, LoadCompliance& out) const noexcept;
+  // Its diagonal at an element's midpoint, a scale of each component [m/N, rad/(N m)];
+  // component u gets 1.
+  const Vector6d& load_compliance_scale() const;
 
   // pose = h q_local (or velocity from v). Allocation-free.
   static Vector6d section(const RailPoint& p, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
@@ -101,6 +129,9 @@ class TrackModel {
   double rigid_mass_y() const;
 
  private:
+  // Adds weight x the point interpolation at xi of the element whose first node is node
+  // `slot` of p.
+  void point_h(double xi, int slot, double weight, RailPoint& p) const noexcept;
   struct Matrices;
   TrackParams params_;
   TrackLayout layout_;

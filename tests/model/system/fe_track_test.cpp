@@ -33,7 +33,8 @@ TEST_CASE("FE track: static load, rest residual and Jacobian", "[system][fe]") {
       REQUIRE(sys.contact_state(0.0, y, c + 8 * k, st));
       load -= st.force_track[2];
     }
-    CHECK_THAT(load, WithinRel(share, 0.005));  // issue 7: within 0.5 %
+    // 0.5 %: the accuracy required of the static wheel loads (as on rigid rails).
+    CHECK_THAT(load, WithinRel(share, 0.005));
   }
   REQUIRE(sys.residual(0.0, y, yp, r));
   double rmax = 0;

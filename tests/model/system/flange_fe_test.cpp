@@ -82,7 +82,7 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
   std::vector<int> lateral;
   for (const char* sl : {"rail.l.y", "rail.r.y", "sleeper.y"})
     for (int d : track.layout().slice(sl)) lateral.push_back(d);
-  double track_error = 0;
+  double track_error = 0, t_worst = 0;
   Eigen::VectorXd lin(nt);
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     double fy = 0, inertia = 0, load = 0;
@@ -120,7 +120,8 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
       load += veh.body_mass(b) * a_y;
     }
     load_total = load;
-    momentum_error = std::max(momentum_error, std::abs(fy + load - inertia));
+    if (std::abs(fy + load - inertia) > momentum_error)
+      momentum_error = std::abs(fy + load - inertia), t_worst = t;
     Eigen::Map<const Eigen::VectorXd> qt(y.data() + t0, nt), vt(y.data() + nq + t0, nt),
         at(yp.data() + nq + t0, nt);
     lin = track.mass() * at;
@@ -146,9 +147,9 @@ TEST_CASE("FE track flange contact: lateral load, flange event, momentum, Jacobi
                              << ref_angle * 180 / M_PI << " deg, rail roll " << rail_torsion
                              << " rad, wheel on rail F_y " << wheel_lateral << " N, rail v "
                              << rail_v << " m, ws y " << ws_y << " roll " << ws_roll << " yaw "
-                             << ws_yaw << "), momentum error " << momentum_error << " N of "
-                             << load_total << " N load, track lateral balance error " << track_error
-                             << " N");
+                             << ws_yaw << "), momentum error " << momentum_error
+                             << " N (t = " << t_worst << " s) of " << load_total
+                             << " N load, track lateral balance error " << track_error << " N");
   CHECK_THAT(res.t, WithinAbs(t_end, 1e-12));  // the run reaches t_end
   CHECK(activations >= 1);                     // the flange event fired
   CHECK(n_flange > 1e4);                       // the flange carries load [N]

@@ -28,8 +28,9 @@ TEST_CASE("static load per wheel equals the mass share times g", "[system]") {
     REQUIRE(sys.contact_state(0.0, y, c, st));
     REQUIRE(sys.contact_state(0.0, y, c + 8, st2));  // second point (zero when inactive)
     // Vertical force on the rail in the track frame, both points of the wheel (S1002 on
-    // 60E1 1:40 touches at two tread points when centred, docs/contact-geometry.md):
-    // issue 7 asks for 0.5 %.
+    // 60E1 1:40 touches at two tread points when centred, docs/contact-geometry.md), to
+    // 0.5 %: the accuracy required of the static wheel loads (the static solve itself
+    // converges to a residual ~1e-12 of the weight).
     CHECK_THAT(-st.force_track[2] - st2.force_track[2], WithinRel(share, 0.005));
     CHECK(st.gap < 0);
   }

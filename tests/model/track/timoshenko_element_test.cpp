@@ -4,8 +4,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -181,4 +183,79 @@ TEST_CASE("torsion element: free-free torsion modes converge to n/(2L) sqrt(GJ /
       previous[mode - 1] = err;
     }
   }
+}
+
+namespace {
+// Fixed-fixed beam under a point load P at a (b = L - a), deflection for x <= a (Roark's
+// Formulas for Stress and Strain, 7th ed., Table 8.1 case 1e): w = P b^2 x^2 (3 a L - 3 a x - b x)
+// / (6 EI L^3); for x >= a the mirror image (x -> L - x, a <-> b).
+double fixed_fixed_w(double ei, double len, double a, double x) {
+  if (x > a) return fixed_fixed_w(ei, len, len - a, len - x);
+  const double b = len - a;
+  return b * b * x * x * (3 * a * len - 3 * a * x - b * x) / (6 * ei * len * len * len);
+}
+}  // namespace
+
+TEST_CASE("element bubble: the clamped-clamped compliance at the load point is the beam's") {
+  const BeamPlane tim = chn60_vertical();
+  BeamPlane eb = tim;
+  eb.kga = std::numeric_limits<double>::infinity();
+  const double len = 0.2;
+  for (double a : {0.02, 0.05, 0.1, 0.137, 0.19}) {
+    const double b = len - a, l3 = len * len * len;
+    const ElementBubble e = bending_bubble(eb, len, a);
+    // Roark: w(a) = P a^3 b^3 / (3 EI L^3), w'(a) = P a^2 b^2 (b - a) / (2 EI L^3); the
+    // rotation under a moment follows by reciprocity (g symmetric). 1e-9: round-off of the
+    // 2x2 inverse of sub-element stiffnesses ~ EI / a^3.
+    CHECK_THAT(e.g(0, 0), WithinRel(a * a * a * b * b * b / (3 * eb.ei * l3), 1e-9));
+    CHECK_THAT(e.g(1, 0), WithinRel(a * a * b * b * (b - a) / (2 * eb.ei * l3), 1e-9));
+    CHECK_THAT(e.g(0, 1), WithinRel(e.g(1, 0), 1e-12));
+    // Timoshenko: the force method on the cantilever [0, L] with the end reactions (R, M)
+    // at L as redundants, Timoshenko cantilever flexibilities (bending as Euler-Bernoulli,
+    // shear w = V x / kGA, the section rotation from bending only): w(L) = psi(L) = 0.
+    // (At mid-span this is P L^3 / (192 EI) + P L / (4 kGA); elsewhere the shear also
+    // changes the redundants, so the sum of the two parts is only approximate.)
+    const double ei = tim.ei, kga = tim.kga;
+    Eigen::Matrix2d f;
+    f << l3 / (3 * ei) + len / kga, len * len / (2 * ei), len * len / (2 * ei), len / ei;
+    const Eigen::Vector2d load(a * a * (3 * len - a) / (6 * ei) + a / kga, a * a / (2 * ei));
+    const Eigen::Vector2d red = f.partialPivLu().solve(-load);
+    const double w_exact = a * a * a / (3 * ei) + a / kga +
+                           red(0) * (a * a * (3 * len - a) / (6 * ei) + a / kga) +
+                           red(1) * a * a / (2 * ei);
+    const ElementBubble t = bending_bubble(tim, len, a);
+    CHECK_THAT(t.g(0, 0), WithinRel(w_exact, 1e-9));
+    // Reciprocity: rate + rate^T = dg/da; and dg/da is the derivative of g (central
+    // difference, step 1e-6 m: truncation and round-off ~1e-8 relative).
+    for (const BeamPlane* p : std::array<const BeamPlane*, 2>{&eb, &tim}) {
+      const ElementBubble x = bending_bubble(*p, len, a);
+      const double h = 1e-6;
+      const Eigen::Matrix2d fd =
+          (bending_bubble(*p, len, a + h).g - bending_bubble(*p, len, a - h).g) / (2 * h);
+      const double scale = x.dg_da.cwiseAbs().maxCoeff();
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+          CHECK_THAT(x.dg_da(i, j), WithinAbs(fd(i, j), 1e-6 * scale));
+          CHECK_THAT(x.rate(i, j) + x.rate(j, i), WithinAbs(x.dg_da(i, j), 1e-9 * scale));
+        }
+    }
+    // The material rate of the field under a load moving along the fixed-fixed beam,
+    // d/da w(x, a) at x = a (Roark's field, the mean of the one-sided central differences;
+    // w is C1 at the load for Euler-Bernoulli, so both sides agree): rate(0, 0).
+    const double h = 1e-7;
+    const double rate_left = (fixed_fixed_w(eb.ei, len, a + h, a - 2 * h) -
+                              fixed_fixed_w(eb.ei, len, a - h, a - 2 * h)) /
+                             (2 * h);
+    const double rate_right = (fixed_fixed_w(eb.ei, len, a + h, a + 2 * h) -
+                               fixed_fixed_w(eb.ei, len, a - h, a + 2 * h)) /
+                              (2 * h);
+    // 1e-4: the offset 2h of the sample point from the load (relative ~ 2h / a).
+    CHECK_THAT(e.rate(0, 0), WithinRel(0.5 * (rate_left + rate_right), 1e-4));
+  }
+  // Torsion: a point torque T at a of a shaft held at both ends twists it by T a b / (GJ L).
+  const TorsionBubble tb = torsion_bubble(1.7e5, len, 0.05);
+  CHECK_THAT(tb.g, WithinRel(0.05 * 0.15 / (1.7e5 * len), 1e-12));
+  CHECK_THAT(2 * tb.rate, WithinRel(tb.dg_da, 1e-12));
+  // At the nodes the bubble vanishes.
+  CHECK(bending_bubble(tim, len, 0.0).g.norm() < 1e-5 * bending_bubble(tim, len, 0.1).g.norm());
 }

@@ -307,12 +307,20 @@ TEST_CASE("track: the node window holds the contact element and its neighbours")
   std::vector<int> dofs;
   t.window_dofs(w, dofs);
   CHECK(dofs.size() == static_cast<std::size_t>(w.dof_count()));
-  // Every DOF the operator at any x inside the window touches is in the window.
-  for (double xx = w.x_min; xx <= w.x_max; xx += 0.1 * le) {
-    RailPoint p;
-    REQUIRE(t.rail_point(Rail::right, xx, p));
-    for (int dof : p.dofs) CHECK(std::find(dofs.begin(), dofs.end(), dof) != dofs.end());
-  }
+  // Every DOF the operator at any x inside the window touches is in the window (a point
+  // load and a patch of 5 mm, which reaches over a node into the next element).
+  for (double patch : {0.0, 0.005})
+    for (double xx = w.x_min + 1.01 * patch; xx <= w.x_max - 1.01 * patch; xx += 0.05 * le) {
+      RailPoint p;
+      REQUIRE(t.rail_point(Rail::right, xx, p, 0, patch));
+      INFO("x / le = " << xx / le << ", patch " << patch << ", first node " << p.first_node
+                       << ", dofs " << p.dof_count);
+      for (int k = 0; k < p.dof_count; ++k)
+        CHECK(std::find(dofs.begin(), dofs.end(), p.dofs[static_cast<std::size_t>(k)]) !=
+              dofs.end());
+      for (int k = p.dof_count; k < kRailPointDofs; ++k)  // the rest carry no weight
+        CHECK(p.h.col(k).norm() == 0.0);
+    }
   const NodeWindow w0 = t.node_window(Rail::left, 0.0, 3);  // clipped at the rail end
   CHECK(w0.first_node == 0);
   CHECK(w0.last_node == 4);
@@ -536,4 +544,57 @@ TEST_CASE("rail material damping is beta times the rail stiffness", "[track][dam
   for (int i = 0; i < damped.layout().rail_node_count(); ++i)
     for (Rail r : {Rail::left, Rail::right}) u(damped.layout().rail_dof(r, i, RailDof::z)) = 1.0;
   CHECK((dc * u).norm() < 1e-9 * (beta * krail).norm());
+}
+
+TEST_CASE(
+    "track: a load inside an element deflects the rail as the exact beam on discrete supports",
+    "[track][moving-load]") {
+  // With exact element stiffness and supports only at the nodes (sleepers), the nodal values of
+  // a static FE solution are the exact beam-on-discrete-supports solution; between the nodes
+  // the 2-node interpolation misses the loaded element's own deflection. Reference: the same
+  // track meshed with a node at the load point (6 elements per bay for a load at the middle of
+  // a 0.2 m element, 9 for a third of it), read at that node. The coarse mesh (3 per bay) adds
+  // the element compliance: h q + C w must equal it to round-off.
+  for (const char* beam : {"timoshenko", "euler-bernoulli"}) {
+    for (const auto& [xi, fine] : {std::pair{0.5, 6}, std::pair{1.0 / 3.0, 9}}) {
+      const std::string b = std::string("rail.beam=\"") + beam + "\"";
+      auto solve = [&](int per_bay, double x, const Vector6d& w, bool with_compliance) {
+        const TrackModel t(preset({"sleeper.count=30", "ends.damping_zone_length=2", b,
+                                   "rail.elements_per_bay=" + std::to_string(per_bay)}));
+        RailPoint p;
+        REQUIRE(t.rail_point(Rail::right, x, p));
+        Eigen::VectorXd f = Eigen::VectorXd::Zero(t.size());
+        TrackModel::add_load(p, w, f);
+        Eigen::SimplicialLDLT<SparseMatrixD> ldlt(t.stiffness());
+        REQUIRE(ldlt.info() == Eigen::Success);
+        const Eigen::VectorXd q = ldlt.solve(f);
+        Vector6d pose = TrackModel::section(p, q);
+        if (with_compliance) {
+          LoadCompliance lc;
+          t.load_compliance(p, lc);
+          pose += lc.c * w;
+        }
+        return pose;
+      };
+      // A wheel's load on the rail axis: 70 kN down, 5 kN lateral, 300 N m roll, and the
+      // moments of a 1 kN longitudinal force and of the lateral force acting 5 mm ahead.
+      Vector6d w;
+      w << 0.0, 5e3, 7e4, 300.0, 95.0, 25.0;
+      // Sleeper 14 at x = 15 * 0.6 = 9.0 m; the element after it, at xi.
+      const double x = 9.0 + 0.2 * xi;
+      const Vector6d exact = solve(fine, x, w, false);
+      const Vector6d coarse = solve(3, x, w, true);
+      const Vector6d plain = solve(3, x, w, false);
+      INFO(beam << ", xi = " << xi << ": exact " << exact.transpose() << "\n coarse+C "
+                << coarse.transpose() << "\n coarse " << plain.transpose());
+      for (int i = 1; i < 6; ++i)  // 1e-8: the round-off of the two sparse solves
+        CHECK_THAT(coarse(i), WithinAbs(exact(i), 1e-8 * exact.cwiseAbs().maxCoeff()));
+      // Without it the roll under the torque is 4.8 % (a third in) to 5.3 % (midway) short,
+      // the deflection under the wheel load 1.6-1.7 % (15 um, Timoshenko shear) or 0.04 %
+      // (Euler-Bernoulli) short (measured).
+      CHECK(std::abs(plain(3) - exact(3)) > 0.04 * std::abs(exact(3)));
+      if (std::string(beam) == "timoshenko")
+        CHECK(std::abs(plain(2) - exact(2)) > 0.01 * std::abs(exact(2)));
+    }
+  }
 }
