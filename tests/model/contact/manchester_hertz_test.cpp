@@ -15,7 +15,8 @@ using Catch::Matchers::WithinRel;
 
 TEST_CASE("Manchester A-2.2, y = 0: two tread minima share the load as in CONTACT",
           "[contact][hertz]") {
-  // The benchmark (CONTACT example mbench_a22_right, case 1): S1002 on the pre-inclined UIC60
+  // The benchmark (Shackleton & Iwnicki 2008, Veh. Syst. Dyn. 46:91, case; CONTACT
+  // example mbench_a22_right, case 1): S1002 on the pre-inclined UIC60
   // (MBench profiles), gauge 1435 mm at 14 mm, flange back 1360 mm, r0 460 mm, F_z = 10 kN,
   // G = 82 GPa, nu = 0.28. CONTACT's reference output (mbench_a22_right.ref_out, Vollebregt,
   // Apache-2.0): approach 0.01596 mm, p_max 338.3 N/mm^2, one non-elliptic patch 16 mm wide.
