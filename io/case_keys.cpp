@@ -434,6 +434,9 @@ void contact_keys(Table& t) {
   t.number("contact.second_point_gap", "m", def(c.second_point_gap), gt(0),
            "a candidate becomes a wheel's extra contact point below this gap, leaves above "
            "twice it");
+  t.number("contact.rail_load_patch", "m", def(c.rail_load_patch), ge(0),
+           "FE track: half-length of the Hertz line load of a wheel on its rail (at most 0.45 "
+           "rail elements are used)");
   t.number("contact.youngs_modulus", "Pa", def(c.youngs_modulus), gt(0),
            "Young's modulus of wheel and rail steel");
   t.number("contact.poisson_ratio", "1", def(c.poisson_ratio), open(0, 0.5),

@@ -190,6 +190,7 @@ void read_contact(CaseFile& file, const fs::path& base, RunCase& rc) {
   model::parse_creep_law(t.get<std::string>("creep").c_str(), c.creep_law);
   c.tangential = t.get<bool>("tangential");
   c.second_point_gap = t.get<double>("second_point_gap");
+  c.rail_load_patch = t.get<double>("rail_load_patch");
   c.friction = t.get<double>("friction");
   c.youngs_modulus = t.get<double>("youngs_modulus");
   c.poisson_ratio = t.get<double>("poisson_ratio");

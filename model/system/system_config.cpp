@@ -52,6 +52,7 @@ void validate(const SystemConfig& c) {
     throw InputError(
         "contact.friction must be > 0 (for no tangential forces set contact.tangential = false)");
   if (!(c.contact.second_point_gap > 0)) throw InputError("contact.second_point_gap must be > 0 m");
+  if (!(c.contact.rail_load_patch >= 0)) throw InputError("contact.rail_load_patch must be >= 0 m");
 }
 
 }  // namespace railflex::model

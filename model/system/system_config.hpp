@@ -81,6 +81,12 @@ struct ContactConfig {
   // becomes the wheel's second active point when its normal gap falls below this (h_on) and
   // leaves when its gap rises above twice this (h_off) [m]; > 0.
   double second_point_gap = 1e-4;
+  // FE track: half-length [m] of the line load by which a wheel loads its rail,
+  // 3/(4a) (1 - s^2/a^2) (the elliptic Hertz pressure integrated across the patch; Johnson
+  // 1985 sec. 4.2; TrackModel::rail_point, docs/track.md "Load patch"); >= 0, at most 0.45
+  // rail elements are used. CHOSEN 5 mm, about the longitudinal semi-axis of the paper
+  // cases' 68.7 kN wheel on S1002/60E1 (5.8 mm, `railflex patch --preset crh`).
+  double rail_load_patch = 0.005;
   // Jacobian pattern of a frozen extra point: true reserves its full block (window coupling
   // included), so a switch never changes the pattern; false reserves only its diagonal and a
   // switch rebuilds the pattern (pattern_revision() + 1). Measured on the 60-sleeper FE

@@ -63,7 +63,7 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
   }
   RailPoint& p = out.point;
   if (!track_->rail_point(side ? Rail::right : Rail::left, x - window_.origin(), p, layout_.t0,
-                          kLoadPatchHalfLength))
+                          cfg_.contact.rail_load_patch))
     return false;
   // Section pose (v, w, roll, pitch, yaw) = h q and its velocity h q' at x
   // (model/track/track_model.hpp), plus the loaded element's own deflection C W under the

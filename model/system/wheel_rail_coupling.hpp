@@ -76,12 +76,6 @@ struct ContactEvaluation {
   explicit ContactEvaluation(int force_rows = 0) : wheelset_forces(force_rows) {}
 };
 
-// Half-length [m] of the line load by which a wheel loads its FE rail (TrackModel::rail_point):
-// CHOSEN 5 mm, about the longitudinal semi-axis a of the Hertz patch of the paper cases'
-// 68.7 kN wheel on S1002/60E1 (5.8 mm, `railflex patch --preset crh`; Johnson 1985 sec. 4.2);
-// the line load of an elliptic Hertz pressure distribution is 3/(4a) (1 - s^2/a^2).
-inline constexpr double kLoadPatchHalfLength = 0.005;
-
 // The rail axis of the coupled model (the contact geometry's profile placement and the rail
 // section's centroid depth): the FE track's rails lie at its |y| (vehicle_track_system.cpp).
 RailAxis coupled_rail_axis(const SystemConfig& config);

@@ -1,12 +1,15 @@
 // `railflex run`: bad input exits 2 before any simulation with a message naming the key;
 // --check validates the paper cases.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/case_file.hpp"
 #include "support/cli_runner.hpp"
@@ -307,4 +310,82 @@ TEST_CASE("railflex run: the paper's sleeper case peaks at V/0.6", "[.][slow][cl
   const double fs_hz = (300.0 / 3.6) / 0.6;
   // Within the frequency resolution 1 / 0.5 s = 2 Hz.
   CHECK(std::abs(peak - fs_hz) <= 2.0);
+}
+
+namespace {
+// Amplitudes of the lines k f_s, k = 1..kmax, of a channel of a run's timeseries.csv after t0:
+// the least-squares sinusoid at exactly k f_s over a whole number of periods of f_s (as
+// scripts/line_amplitudes.py).
+std::vector<double> line_amplitudes(const fs::path& dir, const std::string& channel, double fs_hz,
+                                    double t0, int kmax) {
+  std::ifstream in(dir / "timeseries.csv");
+  std::string line;
+  std::getline(in, line);
+  int col = -1, c = 0;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1, ++c) {
+    b = std::min(line.find(',', a), line.size());
+    if (line.substr(a, b - a) == channel) col = c;
+  }
+  REQUIRE(col > 0);
+  std::vector<double> t, x;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    double tt = 0;
+    for (int i = 0; std::getline(row, cell, ','); ++i) {
+      if (i == 0) tt = std::stod(cell);
+      if (i == col && tt >= t0 - 1e-12) t.push_back(tt), x.push_back(std::stod(cell));
+    }
+  }
+  REQUIRE(t.size() > 2);
+  const double dt = t[1] - t[0];
+  const auto periods = static_cast<long>(std::floor((t.back() - t.front()) * fs_hz + 1e-9));
+  const auto n = static_cast<std::size_t>(std::lround(static_cast<double>(periods) / fs_hz / dt));
+  double mean = 0;
+  for (std::size_t i = 0; i < n; ++i) mean += x[i] / static_cast<double>(n);
+  std::vector<double> out;
+  for (int k = 1; k <= kmax; ++k) {
+    const double w = 2 * M_PI * k * fs_hz;
+    double cc = 0, ss = 0, cs = 0, cx = 0, sx = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double co = std::cos(w * t[i]), si = std::sin(w * t[i]), xi = x[i] - mean;
+      cc += co * co, ss += si * si, cs += co * si, cx += co * xi, sx += si * xi;
+    }
+    const double det = cc * ss - cs * cs;
+    out.push_back(std::hypot((ss * cx - cs * sx) / det, (cc * sx - cs * cx) / det));
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("railflex run: the sleeper case's force lines converge with the rail element length",
+          "[.][slow][cli][run]") {
+  // docs/coupled-model.md, "Element passing": the paper's sleeper case (Model I, Euler-Bernoulli
+  // rail) at l_e = 0.2 m against l_e = 0.05 m as the converged reference, first wheel's normal
+  // force at k f_s, f_s = V / 0.6 m, k = 1..11 (k = 12 is the 0.05 m mesh's own element-passing
+  // line V / 0.05 m). Without the loaded element's own compliance the 0.2 m mesh's line at
+  // V / 0.2 m = 3 f_s was 137 N against 21 N (6.5x).
+  const double fs_hz = (300.0 / 3.6) / 0.6;
+  std::vector<double> amp[2];
+  const char* le[2] = {"0.2", "0.05"};
+  for (int m = 0; m < 2; ++m) {
+    const fs::path out = scratch_dir() / (std::string("passing-") + le[m]);
+    const Run r = run("run " + kCase + " --out " + out.string() +
+                      " --quiet --set track.rail.element_length=" + le[m]);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    amp[m] = line_amplitudes(out, "w1l_normal_force", fs_hz, 0.2, 11);
+  }
+  for (int k = 1; k <= 11; ++k) {
+    const double coarse = amp[0][static_cast<std::size_t>(k - 1)];
+    const double fine = amp[1][static_cast<std::size_t>(k - 1)];
+    INFO("k = " << k << ": l_e 0.2 m " << coarse << " N, 0.05 m " << fine << " N");
+    // The sleeper line and its first harmonic (~360 N, ~50 N) to 1 % (measured 0.1 %); the
+    // others to 25 % or 3 N (1 % of the sleeper line): the 3 f_s line, the 0.2 m mesh's
+    // element-passing line, stays 21 % high (the torsion element's missing inertia, docs).
+    if (k <= 2)
+      CHECK_THAT(coarse, WithinRel(fine, 0.01));
+    else
+      CHECK(std::abs(coarse - fine) <= std::max(0.25 * fine, 3.0));
+  }
 }

@@ -164,7 +164,7 @@ TEST_CASE("FE track at rest: rail axis, rail roll and crown displacement under t
   };
   model::RailPoint rp;  // the channels read the rail under the wheel's load patch
   REQUIRE(t.rail_point(model::Rail::right, loads[0].x, rp, sys.track_offset(),
-                       model::kLoadPatchHalfLength));
+                       cfg.contact.rail_load_patch));
   model::Vector6d pose = model::Vector6d::Zero();
   for (int k = 0; k < model::kRailPointDofs; ++k)
     pose += rp.h.col(k) * y[static_cast<std::size_t>(rp.dofs[static_cast<std::size_t>(k)])];
