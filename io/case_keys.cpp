@@ -607,14 +607,15 @@ void irregularity_keys(Table& t) {
   t.table("irregularity.<name>", optional(), "one irregularity");
   t.choice(i + "type", "irregularity type", {"harmonic", "psd", "measured"}, required(),
            "harmonic wave, random PSD realisation, or measured CSV data");
+  t.when("type = \"harmonic\" or \"psd\"");
+  t.choice(i + "rails", "rails", {"both", "left", "right"}, def("both"),
+           "rails it applies to; one rail: vertical and alignment only");
   t.when("type = \"harmonic\"");
   t.number(i + "wavelength", "m", required(), gt(0), "wavelength");
   t.number(i + "amplitude", "m", required(), any(), "semi-amplitude");
   t.choice(i + "component", "irregularity component",
            {"vertical", "alignment", "lateral", "cross_level", "gauge"}, def("vertical"),
            "which rail offset it is; lateral = alignment");
-  t.choice(i + "rails", "rails", {"both", "left", "right"}, def("both"),
-           "rails it applies to; one rail: vertical and alignment only");
   t.number(i + "x_start", "m", def(h.x_start), any(), "track position where it starts");
   t.number(i + "fade_in", "m", def(h.fade_in), ge(0), "raised-cosine fade-in length");
   t.number(i + "phase", "rad", def(h.phase), any(), "phase at x_start");

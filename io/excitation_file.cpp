@@ -20,15 +20,19 @@ namespace {
   throw InputError(fmt::format("{}: key '{}': {}", t.where(key), t.full_key(key), what));
 }
 
+model::Rails rails(const CaseTable& t) {
+  const std::string r = t.get<std::string>("rails");
+  return r == "left"    ? model::Rails::kLeft
+         : r == "right" ? model::Rails::kRight
+                        : model::Rails::kBoth;
+}
+
 std::unique_ptr<model::Irregularity> harmonic(const CaseTable& t) {
   model::HarmonicParams p;
   p.wavelength = t.get<double>("wavelength");
   p.amplitude = t.get<double>("amplitude");
   p.component = model::parse_component(t.get<std::string>("component"));
-  const std::string rails = t.get<std::string>("rails");
-  p.rails = rails == "left"    ? model::Rails::kLeft
-            : rails == "right" ? model::Rails::kRight
-                               : model::Rails::kBoth;
+  p.rails = rails(t);
   p.x_start = t.get<double>("x_start");
   p.fade_in = t.get<double>("fade_in");
   p.phase = t.get<double>("phase");
@@ -76,6 +80,7 @@ std::unique_ptr<model::Irregularity> psd(const CaseTable& t) {
   p.n_waves = t.get<int>("n_waves");
   p.seed = static_cast<std::uint64_t>(t.get<std::int64_t>("seed"));
   p.scale = t.get<double>("scale");
+  p.rails = rails(t);
   std::unique_ptr<model::PsdIrregularity> irr;
   try {
     irr = std::make_unique<model::PsdIrregularity>(p);

@@ -256,6 +256,29 @@ std::optional<json> read_json(const fs::path& p) {
   }
 }
 
+// The markers fb1.., fu1.. of a finished point from its own run (summary.json model.wheelset.
+// mode<j>: frequency_hz, kind 0 bending / 1 umbrella, plane 2 = the horizontal twin of a
+// vertical bending mode, which is not a separate line): the frequencies the run resolved, so
+// the figures mark the modes of the wheelset as modelled (attachments, tuning) rather than
+// numbers written in the sweep file. A run without modes keeps the planned markers.
+void markers_from_summary(const fs::path& summary_file, json& markers) {
+  const auto s = read_json(summary_file);
+  if (!s || !s->contains("model") || !(*s)["model"].contains("wheelset")) return;
+  const json& w = (*s)["model"]["wheelset"];
+  json f = json::object();
+  int nb = 0, nu = 0;
+  for (int j = 1; w.contains(fmt::format("mode{}", j)); ++j) {
+    const json& m = w[fmt::format("mode{}", j)];
+    if (!m.contains("frequency_hz") || !m["frequency_hz"].is_number()) continue;
+    const int kind = m.value("kind", -1), plane = m.value("plane", 0);
+    if (kind == 0 && plane != 2)
+      f[fmt::format("fb{}", ++nb)] = m["frequency_hz"];
+    else if (kind == 1)
+      f[fmt::format("fu{}", ++nu)] = m["frequency_hz"];
+  }
+  if (!f.empty()) markers["frequencies"] = f;
+}
+
 // The message of a run that exited without a result: its "error:" line, else its last line.
 std::string log_message(const fs::path& log) {
   std::istringstream in(read_text(log));
@@ -415,6 +438,7 @@ class Sweep {
         fs::is_regular_file(p.dir / "timeseries.csv")) {
       try {
         p.analysis = analyse_point(p.dir, def_.analysis, grid_);
+        markers_from_summary(p.dir / "summary.json", p.markers);
         p.status = Status::kOk;
         p.reused = true;
         p.wall_s = read_json(p.dir / "summary.json").value_or(json()).value("wall_time_s", kNaN);
@@ -450,6 +474,7 @@ class Sweep {
     } else if (d.exit_code == 0) {
       try {
         p.analysis = analyse_point(p.dir, def_.analysis, grid_);
+        markers_from_summary(p.dir / "summary.json", p.markers);
         p.status = Status::kOk;
       } catch (const InputError& e) {
         p.status = Status::kError;

@@ -41,15 +41,7 @@ void HarmonicIrregularity::value(double x, double& r, double& dr) const noexcept
 void HarmonicIrregularity::add_to(double x, RailOffsets& out) const noexcept {
   double r, dr;
   value(x, r, dr);
-  if (p_.rails == Rails::kBoth) {
-    add_component(p_.component, r, dr, out);
-    return;
-  }
-  const int i = p_.rails == Rails::kLeft ? kLeftRail : kRightRail;
-  if (p_.component == Component::kVertical)
-    out.z[i] += r, out.dz_dx[i] += dr;
-  else
-    out.y[i] += r, out.dy_dx[i] += dr;
+  add_component(p_.component, p_.rails, r, dr, out);
 }
 
 }  // namespace railflex::model

@@ -11,8 +11,6 @@
 
 namespace railflex::model {
 
-enum class Rails { kBoth, kLeft, kRight };
-
 struct HarmonicParams {
   double wavelength = 0;  // m, > 0
   double amplitude = 0;   // m (semi-amplitude of r)

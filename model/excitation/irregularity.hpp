@@ -51,6 +51,20 @@ inline void add_component(Component c, double value, double slope, RailOffsets& 
   }
 }
 
+// Which rails a vertical or alignment component acts on: both (the rule above) or one rail's
+// vertical (z) or lateral (y) offset alone (e.g. a record measured on one rail).
+enum class Rails { kBoth, kLeft, kRight };
+// Adds a component on `rails`; kLeft/kRight only for kVertical and kAlignment.
+inline void add_component(Component c, Rails rails, double value, double slope,
+                          RailOffsets& out) noexcept {
+  if (rails == Rails::kBoth) return add_component(c, value, slope, out);
+  const int i = rails == Rails::kLeft ? kLeftRail : kRightRail;
+  if (c == Component::kVertical)
+    out.z[i] += value, out.dz_dx[i] += slope;
+  else
+    out.y[i] += value, out.dy_dx[i] += slope;
+}
+
 class Irregularity {
  public:
   virtual ~Irregularity() = default;

@@ -63,6 +63,12 @@ PsdIrregularity::PsdIrregularity(const PsdParams& p) : p_(p) {
     throw std::invalid_argument("PSD irregularity: need 0 < lambda_min < lambda_max (m)");
   if (p.n_waves < 1) throw std::invalid_argument("PSD irregularity: n_waves must be >= 1");
   if (p.components.empty()) throw std::invalid_argument("PSD irregularity: no component");
+  if (p.rails != Rails::kBoth)
+    for (Component c : p.components)
+      if (c == Component::kCrossLevel || c == Component::kGauge)
+        throw std::invalid_argument(
+            "PSD irregularity: cross_level and gauge act on both rails (rails = \"both\"); "
+            "one rail takes components = \"vertical\" and/or \"alignment\"");
   if (p.family == SpectrumFamily::kFra && (p.fra_class < 1 || p.fra_class > 6))
     throw std::invalid_argument("PSD irregularity: FRA class must be 1..6");
   const WavelengthRange valid = spectrum_validity(p.family);
@@ -131,7 +137,7 @@ TabulatedIrregularity PsdIrregularity::tabulate(double x_begin, double x_end, do
     series_[c].sample_uniform(x_begin, h, n, r.data(), dr.data());
     for (std::size_t j = 0; j < n; ++j) {
       RailOffsets o;
-      add_component(static_cast<Component>(c), r[j], dr[j], o);
+      add_component(static_cast<Component>(c), p_.rails, r[j], dr[j], o);
       const std::array<double, 4> v{o.z[0], o.z[1], o.y[0], o.y[1]};
       const std::array<double, 4> d{o.dz_dx[0], o.dz_dx[1], o.dy_dx[0], o.dy_dx[1]};
       for (std::size_t q = 0; q < 4; ++q) nodes[j].value[q] += v[q], nodes[j].slope[q] += d[q];
@@ -145,7 +151,7 @@ void PsdIrregularity::add_to(double x, RailOffsets& out) const noexcept {
     if (!used_[c]) continue;
     double r, dr;
     series_[c].evaluate(x, r, dr);
-    add_component(static_cast<Component>(c), r, dr, out);
+    add_component(static_cast<Component>(c), p_.rails, r, dr, out);
   }
 }
 

@@ -60,6 +60,9 @@ struct PsdParams {
   int n_waves = 2000;        // bins per component
   std::uint64_t seed = 1;
   double scale = 1.0;  // multiplies every amplitude
+  // kLeft/kRight: the vertical and alignment components on that rail only (no cross-level or
+  // gauge), e.g. a one-rail record's spectrum.
+  Rails rails = Rails::kBoth;
 };
 
 class PsdIrregularity final : public Irregularity {

@@ -349,13 +349,15 @@ std::vector<ModelFigure> VehicleTrackSystem::model_figures() const {
   count("track.window_sleepers", impl_->window.moving() ? impl_->window.sleepers() : 0);
   count("track.window_shifts", static_cast<double>(impl_->window.shifts()));
   // The kept wheelset modes (for plots and studies: the frequencies a flexible model resolves):
-  // frequency [Hz], damping ratio and kind (0 bending, 1 umbrella, 2 torsion, 3 axial, 4 other).
+  // frequency [Hz], damping ratio, kind (0 bending, 1 umbrella, 2 torsion, 3 axial, 4 other) and
+  // bending plane (0 none, 1 vertical, 2 horizontal).
   for (int j = 0; j < impl_->modes.count(); ++j) {
     const auto& m = impl_->modes.mode(j);
     const std::string key = "wheelset.mode" + std::to_string(j + 1) + ".";
     f.push_back({key + "frequency_hz", m.frequency_hz, false});
     f.push_back({key + "damping_ratio", impl_->modes.zeta[static_cast<std::size_t>(j)], false});
     count(key + "kind", static_cast<double>(static_cast<int>(m.kind)));
+    count(key + "plane", static_cast<double>(static_cast<int>(m.plane)));
   }
   count("static_equilibrium.newton_iterations", static_iterations());
   f.push_back({"static_equilibrium.residual_norm", static_residual(), false});

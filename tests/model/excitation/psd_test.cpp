@@ -286,6 +286,33 @@ TEST_CASE("PSD synthesis: slopes equal finite differences, rail combination rule
   CHECK_THROWS_AS(PsdIrregularity(p), std::invalid_argument);
 }
 
+TEST_CASE("PSD synthesis: one rail carries the vertical and alignment series alone") {
+  PsdParams p;
+  p.n_waves = 200;
+  p.components = {Component::kVertical, Component::kAlignment};
+  p.rails = Rails::kLeft;
+  const PsdIrregularity left(p);
+  p.rails = Rails::kBoth;
+  const PsdIrregularity both(p);  // the same seed: the same series
+  for (double x : {1.7, 42.0}) {
+    double v, a, d;
+    both.series(Component::kVertical).evaluate(x, v, d);
+    both.series(Component::kAlignment).evaluate(x, a, d);
+    const RailOffsets o = left.at(x);
+    // The definition (docs/excitations.md): the left rail takes v and a, the right rail nothing;
+    // both are sums of the same doubles in the same order, so equal to round-off.
+    CHECK_THAT(o.z[kLeftRail], WithinAbs(v, 1e-18));
+    CHECK_THAT(o.y[kLeftRail], WithinAbs(a, 1e-18));
+    CHECK(o.z[kRightRail] == 0.0);
+    CHECK(o.y[kRightRail] == 0.0);
+    CHECK_THAT(both.at(x).z[kRightRail], WithinAbs(v, 1e-18));
+  }
+  // Cross-level and gauge are differences between the rails: not for one rail.
+  p.rails = Rails::kRight;
+  p.components = {Component::kVertical, Component::kCrossLevel};
+  CHECK_THROWS_AS(PsdIrregularity(p), std::invalid_argument);
+}
+
 TEST_CASE("PSD synthesis: fast tabulation equals exact evaluation at the nodes") {
   PsdParams p;
   p.n_waves = 400;
