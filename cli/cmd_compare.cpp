@@ -18,12 +18,17 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/interrupt.hpp"
+#include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
+#include "io/output_lock.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "model/dae/benchmarks/bari_wheelset.hpp"
@@ -56,7 +61,8 @@ struct Options {
   double rho_inf = 0.9;
   std::string out = "compare-out";
   bool no_cache = false;
-  double max_cpu = 0.0;
+  double max_cpu = 120.0;
+  bool no_resume = false;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -233,25 +239,47 @@ int run(const Options& o) {
   spec.max_cpu_s = o.max_cpu;
   spec.base_options.max_steps = 5'000'000;
   const std::filesystem::path out(o.out);
-  std::filesystem::create_directories(out);
+  railflex::io::prepare_output_dir(out, "--out");
+  railflex::io::OutputLock lock(out, "compare.lock", "compare");
   if (!o.no_cache) spec.cache_dir = out / "cache";
+  railflex::cli::install_interrupt_handlers();
+  spec.stop_requested = railflex::cli::interrupt_poll();
+  spec.progress = &std::cerr;
 
-  const auto ref = study::compute_reference(spec);
-  fmt::print("reference: {} at {:g}, channel '{}', {} outputs on ({:g}, {:g}] s ({})\n",
-             spec.reference_solver, spec.reference_tol, spec.channel, spec.output_times.size(),
-             t_first, spec.t_end,
-             ref.from_cache ? fmt::format("cached {}", ref.file.string())
-                            : fmt::format("computed in {:.3f} s", ref.cpu_s));
-  fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11} {:>11}\n", "solver",
-             "setting", "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms", "error_max",
-             "err_rms_dyn");
-  const auto rows = study::run_compare(spec, ref, [](const study::CompareRow& r) {
-    fmt::print("{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e} {:>11.3e}\n",
-               r.solver, r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals,
-               r.error_rms, r.error_max, r.error_rms_dynamic);
-    if (r.status != "ok") fmt::print("    {}: {}\n", r.status, r.message.substr(0, 300));
-  });
-  study::write_compare_csv(out / "compare.csv", rows);
+  try {
+    const auto ref = study::compute_reference(spec);
+    fmt::print("reference: {} at {:g}, channel '{}', {} outputs on ({:g}, {:g}] s ({})\n",
+               spec.reference_solver, spec.reference_tol, spec.channel, spec.output_times.size(),
+               t_first, spec.t_end,
+               ref.from_cache ? fmt::format("cached {}", ref.file.string())
+                              : fmt::format("computed in {:.3f} s", ref.cpu_s));
+    fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11} {:>11}\n", "solver",
+               "setting", "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms", "error_max",
+               "err_rms_dyn");
+    std::fflush(stdout);
+    study::CompareCsv csv(out / "compare.csv", study::reference_key(spec), !o.no_resume);
+    if (!csv.resumed().empty())
+      fmt::print("resuming: {} settings from {}\n", csv.resumed().size(),
+                 (out / "compare.csv").string());
+    const auto rows = study::run_compare_resumable(
+        spec, ref, csv.resumed(), [&](const study::CompareRow& r, bool resumed) {
+          if (!resumed) csv.append(r);
+          fmt::print(
+              "{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e} "
+              "{:>11.3e}{}\n",
+              r.solver, r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals,
+              r.error_rms, r.error_max, r.error_rms_dynamic, resumed ? "  (resumed)" : "");
+          if (r.status != "ok" && !resumed)
+            fmt::print("    {}: {}\n", r.status, r.message.substr(0, 300));
+          std::fflush(stdout);
+        });
+    study::write_compare_csv(out / "compare.csv", rows);  // in the order of the settings
+  } catch (const study::StopRequested& e) {
+    std::fflush(stdout);
+    throw railflex::cli::Interrupted(
+        fmt::format("compare: {}; the finished settings are in {} (run again to resume)", e.what(),
+                    (out / "compare.csv").string()));
+  }
   fmt::print("wrote {}\n", (out / "compare.csv").string());
   return 0;
 }
@@ -287,6 +315,9 @@ const bool registered = railflex::cli::register_command(
                      "CPU budget per run [s]; a run past it is stopped and recorded as failed "
                      "(0: none)")
           ->capture_default_str();
+      app.add_flag("--no-resume", o->no_resume,
+                   "recompute every setting (default: keep the rows of an earlier comparison "
+                   "of the same case and reference in DIR/compare.csv)");
       return [o] { return run(*o); };
     });
 

@@ -83,14 +83,9 @@ int run_contact(const ContactOptions& o) {
     if (std::isnan(flange_y) && s.pose.y > 0.0 && s.right.points[0].contact_angle > 1.0)
       flange_y = s.pose.y;
   }
-  if (o.out.empty()) {
-    std::cout << csv.str();
-  } else {
-    std::filesystem::path out = o.out;
-    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-    io::write_file_atomically(out, csv.str());
-  }
-  std::ostream& say = o.out.empty() ? std::cerr : std::cout;
+  const bool to_stdout = o.out.empty() || io::is_stdout(o.out);
+  io::write_file_atomically(to_stdout ? "-" : o.out, csv.str(), "--out");
+  std::ostream& say = to_stdout ? std::cerr : std::cout;
   say << fmt::format(
       "railflex contact: wheel {} on rail {}; gauge {} m, inclination {}, flange-back {} m, "
       "r0 {} m\n",
@@ -130,7 +125,7 @@ int run_contact(const ContactOptions& o) {
     }
     say << fmt::format("contact_jumps_{} (y, m) = {}\n", side, jumps.empty() ? "none" : jumps);
   }
-  if (!o.out.empty()) say << fmt::format("output = {}\n", o.out);
+  if (!to_stdout) say << fmt::format("output = {}\n", o.out);
   return 0;
 }
 

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli/command.hpp"
@@ -89,8 +91,25 @@ int run_creep(const CreepOptions& o) {
   require_positive(o.load, "--load", "the normal load [N]");
   require_positive(o.mu, "--mu", "the friction coefficient");
   require_positive(o.youngs, "--E", "Young's modulus [Pa]");
-  if (!(o.nu >= 0.0 && o.nu <= 0.5))
-    throw InputError(fmt::format("--nu: Poisson's ratio must lie in [0, 0.5], got {}", o.nu));
+  // A Hertzian wheel-rail patch is millimetres; Kalker's table covers a/b in [0.1, 10]
+  // (extrapolated to 0.01 ... 100).
+  for (const auto& [v, name] : {std::pair{o.a, "--a"}, {o.b, "--b"}})
+    if (!(v <= 0.1))
+      throw InputError(fmt::format(
+          "{}: a semi-axis must lie in (0, 0.1] m (a wheel-rail patch is a few mm), got {}", name,
+          v));
+  if (!(o.a / o.b >= 0.01 && o.a / o.b <= 100.0))
+    throw InputError(fmt::format(
+        "--a/--b: the ratio a/b = {:.4g} must lie in [0.01, 100] (Kalker's coefficients)",
+        o.a / o.b));
+  if (!(o.load <= 1e7))
+    throw InputError(fmt::format("--load: the normal load must lie in (0, 1e7] N, got {}", o.load));
+  if (!(o.mu <= 1.0))
+    throw InputError(fmt::format(
+        "--mu: the friction coefficient must lie in (0, 1] (as contact.friction), got {}", o.mu));
+  if (!(o.nu > 0.0 && o.nu < 0.5))
+    throw InputError(fmt::format(
+        "--nu: Poisson's ratio must lie in (0, 0.5) (as contact.poisson_ratio), got {}", o.nu));
   model::CreepLaw law;
   if (!model::parse_creep_law(o.law.c_str(), law))
     throw InputError(fmt::format(
@@ -101,8 +120,12 @@ int run_creep(const CreepOptions& o) {
   if (!(o.k_a > 0.0 && o.k_a <= 1.0) || !(o.k_s > 0.0 && o.k_s <= 1.0))
     throw InputError(fmt::format(
         "--ka/--ks: Polach's reduction factors must lie in (0, 1], got {} / {}", o.k_a, o.k_s));
-  for (const auto& [v, name] : {std::pair{o.xi, "--xi"}, {o.eta, "--eta"}, {o.phi, "--phi"}})
-    if (!std::isfinite(v)) throw InputError(fmt::format("{}: not a finite number", name));
+  // Creepages: |xi|, |eta| <= 1 (full slip is 1), |phi| <= 100 1/m (flange contact ~ 2 1/m).
+  for (const auto& [v, name, lim] :
+       {std::tuple{o.xi, "--xi", 1.0}, {o.eta, "--eta", 1.0}, {o.phi, "--phi", 100.0}})
+    if (!(std::abs(v) <= lim))
+      throw InputError(fmt::format("{}: expected a creepage within ±{:g}{}, got {}", name, lim,
+                                   lim > 1.0 ? " 1/m" : "", v));
 
   std::vector<model::Creepages> points;
   if (o.sweep.empty()) {
@@ -125,38 +148,52 @@ int run_creep(const CreepOptions& o) {
   polach.k_s = o.k_s;
 
   std::vector<std::array<double, 6>> rows;
+  for (const auto& c : points)
+    if (!(std::abs(c.xi) <= 1.0 && std::abs(c.eta) <= 1.0 && std::abs(c.phi) <= 100.0))
+      throw InputError(fmt::format(
+          "--sweep: the creepages (xi {}, eta {}, phi {} 1/m) leave |xi|, |eta| <= 1, |phi| <= "
+          "100 1/m",
+          c.xi, c.eta, c.phi));
   for (const auto& c : points) {
     const auto f = model::creep_forces(law, c, patch, false, fastsim, polach);
     rows.push_back({c.xi, c.eta, c.phi, f.fx, f.fy, f.mz});
   }
 
+  if (railflex::io::is_stdout(o.out) && railflex::io::is_stdout(o.coefficients_out))
+    throw InputError("--out - and --coefficients-out -: only one of them can be standard output");
   if (!o.coefficients_out.empty()) {
     // Kalker C_ij over a/b = 0.01 ... 100 (401 points, log-spaced) at --nu.
-    railflex::io::AtomicFile file(o.coefficients_out);
-    railflex::io::write_csv_header(file.stream(), {"a_over_b", "c11", "c22", "c23", "c33"});
+    std::ostringstream text;
+    text.precision(17);
+    railflex::io::write_csv_header(text, {"a_over_b", "c11", "c22", "c23", "c33"});
     for (int i = 0; i <= 400; ++i) {
       const double r = std::pow(10.0, -2.0 + 4.0 * i / 400.0);
       const auto k = model::kalker_coefficients(r, o.nu);
-      railflex::io::write_csv_row(file.stream(),
-                                  std::array<double, 5>{r, k.c11, k.c22, k.c23, k.c33});
+      railflex::io::write_csv_row(text, std::array<double, 5>{r, k.c11, k.c22, k.c23, k.c33});
     }
-    file.commit();
+    railflex::io::write_file_atomically(o.coefficients_out, text.str(), "--coefficients-out");
   }
   if (!o.out.empty()) {
-    railflex::io::AtomicFile file(o.out);
-    railflex::io::write_csv_header(file.stream(), {"xi", "eta", "phi", "fx", "fy", "mz"});
-    for (const auto& r : rows) railflex::io::write_csv_row(file.stream(), r);
-    file.commit();
+    std::ostringstream text;
+    text.precision(17);
+    railflex::io::write_csv_header(text, {"xi", "eta", "phi", "fx", "fy", "mz"});
+    for (const auto& r : rows) railflex::io::write_csv_row(text, r);
+    railflex::io::write_file_atomically(o.out, text.str(), "--out");
   }
-  fmt::print("# law {}  a {:.6g} m  b {:.6g} m  N {:.6g} N  mu {:.4g}  E {:.4g} Pa  nu {:.4g}\n",
+  // The table goes to stderr when a CSV owns stdout.
+  std::FILE* say = railflex::io::is_stdout(o.out) || railflex::io::is_stdout(o.coefficients_out)
+                       ? stderr
+                       : stdout;
+  fmt::print(say,
+             "# law {}  a {:.6g} m  b {:.6g} m  N {:.6g} N  mu {:.4g}  E {:.4g} Pa  nu {:.4g}\n",
              model::creep_law_name(law), o.a, o.b, o.load, o.mu, o.youngs, o.nu);
-  fmt::print("# C11 {:.4f}  C22 {:.4f}  C23 {:.4f}  C33 {:.4f}  (Kalker, a/b = {:.4g})\n",
+  fmt::print(say, "# C11 {:.4f}  C22 {:.4f}  C23 {:.4f}  C33 {:.4f}  (Kalker, a/b = {:.4g})\n",
              patch.kalker.c11, patch.kalker.c22, patch.kalker.c23, patch.kalker.c33, o.a / o.b);
-  fmt::print("{:>13} {:>13} {:>13} {:>13} {:>13} {:>13}\n", "xi", "eta", "phi[1/m]", "fx[N]",
+  fmt::print(say, "{:>13} {:>13} {:>13} {:>13} {:>13} {:>13}\n", "xi", "eta", "phi[1/m]", "fx[N]",
              "fy[N]", "mz[Nm]");
   for (const auto& r : rows)
-    fmt::print("{:13.6g} {:13.6g} {:13.6g} {:13.6g} {:13.6g} {:13.6g}\n", r[0], r[1], r[2], r[3],
-               r[4], r[5]);
+    fmt::print(say, "{:13.6g} {:13.6g} {:13.6g} {:13.6g} {:13.6g} {:13.6g}\n", r[0], r[1], r[2],
+               r[3], r[4], r[5]);
   return 0;
 }
 
@@ -174,7 +211,8 @@ const bool registered = railflex::cli::register_command(
       app.add_option("--law", o->law, "kalker | she | fastsim | polach")->capture_default_str();
       app.add_option("--sweep", o->sweep, "sweep one creepage: xi|eta|phi START:STEP:STOP")
           ->expected(2);
-      app.add_option("--out", o->out, "write the rows as CSV (xi,eta,phi,fx,fy,mz)");
+      app.add_option("--out", o->out,
+                     "write the rows as CSV (xi,eta,phi,fx,fy,mz; - : standard output)");
       app.add_option("--coefficients-out", o->coefficients_out,
                      "also write Kalker C11..C33 over a/b = 0.01..100 at --nu as CSV "
                      "(a_over_b,c11,c22,c23,c33)");

@@ -15,12 +15,14 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli/command.hpp"
 #include "identification/case_simulator.hpp"
 #include "identification/fit.hpp"
 #include "io/atomic_file.hpp"
+#include "io/case_keys.hpp"
 #include "io/csv.hpp"
 #include "io/measurement_file.hpp"
 #include "io/run_info.hpp"
@@ -34,7 +36,8 @@ namespace id = railflex::identification;
 struct Options {
   std::string case_file, measured, out = "identify-out";
   std::vector<std::string> channels, params, set;
-  double t_begin = 0.0, t_end = 0.0, sigma = 0.0, rtol = 1e-7;
+  double t_begin = 0.0, t_end = 0.0, rtol = 1e-7;
+  std::optional<double> sigma;  // absent: weight each channel by its RMS
   int max_iterations = 30;
 };
 
@@ -87,6 +90,22 @@ id::FitParameter parse_param(const std::string& spec) {
   return p;
 }
 
+// "a.segments[2].radius" -> "a.segments[].radius", "irregularity.irr1.x" ->
+// "irregularity.<name>.x": the key table's notation.
+std::string key_notation(const std::string& key) {
+  std::string k;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    k += key[i];
+    if (key[i] == '[')
+      while (i + 1 < key.size() && key[i + 1] != ']') ++i;
+  }
+  if (k.rfind("irregularity.", 0) == 0) {
+    const auto dot = k.find('.', 13);
+    if (dot != std::string::npos) k = "irregularity.<name>" + k.substr(dot);
+  }
+  return k;
+}
+
 double rms(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x * x;
@@ -98,8 +117,36 @@ int run(const Options& o) {
   if (o.channels.empty()) throw InputError("railflex identify: give at least one --channel");
   if (o.params.empty()) throw InputError("railflex identify: give at least one --param");
   if (!(o.rtol > 0.0)) throw InputError("--rtol must be > 0");
+  // Input checks of the options (docs/bad-inputs.md).
+  if (o.sigma && !(*o.sigma > 0.0 && std::isfinite(*o.sigma)))
+    throw InputError(fmt::format(
+        "--sigma {}: the noise standard deviation must be a finite number > 0 (omit --sigma to "
+        "weight each channel by its RMS)",
+        *o.sigma));
+  if (o.max_iterations < 1)
+    throw InputError(
+        fmt::format("--max-iterations {}: expected an integer >= 1", o.max_iterations));
+  if (!std::isfinite(o.t_begin) || !std::isfinite(o.t_end))
+    throw InputError(
+        fmt::format("--t-begin {} / --t-end {}: expected finite times in s", o.t_begin, o.t_end));
+  for (std::size_t i = 0; i < o.channels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.channels[i] == o.channels[j])
+        throw InputError(fmt::format("--channel {} is given twice", o.channels[i]));
   std::vector<id::FitParameter> params;
-  for (const auto& s : o.params) params.push_back(parse_param(s));
+  for (const auto& s : o.params) {
+    params.push_back(parse_param(s));
+    for (std::size_t j = 0; j + 1 < params.size(); ++j)
+      if (params[j].name == params.back().name)
+        throw InputError(fmt::format("--param {} is given twice", params.back().name));
+    if (const auto* k = railflex::io::find_case_key(key_notation(params.back().name));
+        k && (k->kind == railflex::io::KeyKind::kInteger ||
+              k->kind == railflex::io::KeyKind::kIntegerArray))
+      throw InputError(fmt::format(
+          "--param {}: an integer key cannot be fitted (the fit varies real numbers); set it "
+          "with --set",
+          params.back().name));
+  }
   const double t_end = o.t_end > 0.0 ? o.t_end : 1e300;
   const auto m = railflex::io::read_measurement_csv(o.measured, o.channels,
                                                     std::max(o.t_begin, 1e-300), t_end);
@@ -108,7 +155,7 @@ int run(const Options& o) {
     id::Observation ob{o.channels[k], m.times, m.columns[k], 1.0};
     // No --sigma: weight each channel by its RMS (relative errors); the uncertainties are then
     // the chi-square-scaled ones.
-    ob.sigma = o.sigma > 0.0 ? o.sigma : rms(ob.values);
+    ob.sigma = o.sigma ? *o.sigma : rms(ob.values);
     if (!(ob.sigma > 0.0))
       throw InputError(fmt::format("{}: channel {} is identically zero: give --sigma", o.measured,
                                    o.channels[k]));
@@ -127,7 +174,7 @@ int run(const Options& o) {
   id::FitOptions fo;
   fo.max_iterations = o.max_iterations;
   const auto r = id::fit(params, obs, sim.simulator(), fo);
-  const bool sigma_known = o.sigma > 0.0;
+  const bool sigma_known = o.sigma.has_value();
 
   std::vector<std::vector<double>> fitted;
   const bool have_fitted = sim(r.estimate, fitted);
@@ -163,7 +210,7 @@ int run(const Options& o) {
   j["samples_per_channel"] = m.times.size();
   j["t_begin_s"] = m.times.front();
   j["t_end_s"] = m.times.back();
-  j["sigma"] = sigma_known ? nlohmann::json(o.sigma) : nlohmann::json("rms of each channel");
+  j["sigma"] = sigma_known ? nlohmann::json(*o.sigma) : nlohmann::json("rms of each channel");
   j["rtol"] = o.rtol;
   auto& jp = j["parameters"];
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -217,9 +264,14 @@ int run(const Options& o) {
   for (const auto& [kind, f] : r.failures)
     fmt::print("  failed simulations, {}: {} (first: {})\n", kind, f.count,
                f.message.substr(0, 200));
-  for (std::size_t i = 0; i < params.size(); ++i)
-    fmt::print("  {} = {:.6g} +- {:.3g}  (initial {:.6g})\n", params[i].name, r.estimate[i],
-               sigma_known ? r.std_error[i] : r.std_error_scaled[i], params[i].initial);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const double se = sigma_known ? r.std_error[i] : r.std_error_scaled[i];
+    fmt::print("  {} = {:.6g} {}  (initial {:.6g})\n", params[i].name, r.estimate[i],
+               std::isfinite(se) ? fmt::format("+- {:.3g}", se)
+                                 : std::string("(standard error undetermined: the residuals do "
+                                               "not constrain it)"),
+               params[i].initial);
+  }
   fmt::print("  reduced chi-square {:.4g} ({} residuals)\n", r.reduced_chi2, r.num_residuals);
   fmt::print("outputs in {}: fit.json, fit_timeseries.csv, case.resolved.toml\n", o.out);
   return r.converged ? 0 : 4;

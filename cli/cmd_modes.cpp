@@ -50,10 +50,14 @@ void write_shapes(const std::string& path, const mw::WheelsetModes& r) {
                      {"amplitudes", r.shapes[i]}});
   }
   j["modes"] = modes;
-  railflex::io::write_file_atomically(path, j.dump() + "\n");
+  railflex::io::write_file_atomically(path, j.dump() + "\n", "--shapes");
 }
 
 int run_modes(const ModesOptions& o) {
+  if (railflex::io::is_stdout(o.out) && railflex::io::is_stdout(o.shapes))
+    throw railflex::InputError("--out - and --shapes -: only one of them can be standard output");
+  railflex::io::check_output_file(o.out, "--out");
+  if (!o.shapes.empty()) railflex::io::check_output_file(o.shapes, "--shapes");
   auto c = railflex::io::load_wheelset_case(o.wheelset, o.set);
   if (o.fmax != 0) {
     if (!(o.fmax > 0)) throw railflex::InputError("--fmax must be a positive frequency in Hz");
@@ -66,20 +70,26 @@ int run_modes(const ModesOptions& o) {
   auto data = r.data;
   data.source = fmt::format("railflex modes --wheelset {} (axisymmetric-harmonic FE)", o.wheelset);
 
+  // The table goes to stderr when a JSON output owns stdout.
+  std::FILE* say =
+      railflex::io::is_stdout(o.out) || railflex::io::is_stdout(o.shapes) ? stderr : stdout;
   fmt::print(
+      say,
       "wheelset '{}': mass {:.1f} kg ({:.1f} kg of it attachments), inertia [{:.1f}, {:.1f}, "
       "{:.1f}] kg·m² about the centre, centre of mass at y = {:.4f} m\n",
       c.name, data.mass, data.attachment_mass, data.inertia[0], data.inertia[1], data.inertia[2],
       data.centre_of_mass[1]);
-  fmt::print("mesh: {} nodes, {} elements (9-node); equations per harmonic:",
+  fmt::print(say, "mesh: {} nodes, {} elements (9-node); equations per harmonic:",
              r.mesh.mesh.node_count(), r.mesh.mesh.element_count());
   for (std::size_t i = 0; i < r.dofs_per_harmonic.size(); ++i)
-    fmt::print(" n={}: {}", c.options.harmonics[i], r.dofs_per_harmonic[i]);
-  fmt::print("; solved in {:.2f} s\n", secs);
+    fmt::print(say, " n={}: {}", c.options.harmonics[i], r.dofs_per_harmonic[i]);
+  fmt::print(say, "; solved in {:.2f} s\n", secs);
   fmt::print(
+      say,
       "rim: rigid motion of the rim section at the contact [u_x u_y u_z (m) θ_x θ_y θ_z (rad)]; "
       "bearing: axle-box centre [u_x u_y u_z (m)]; per unit modal coordinate (modal mass 1 kg)\n");
   fmt::print(
+      say,
       "{:>3} {:>9} {:>2} {:<8} {:<10} {:>4} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}  {:>10} "
       "{:>10} {:>10} {:>8}\n",
       "#", "f (Hz)", "n", "kind", "plane", "side", "rim u_x", "u_y", "u_z", "θ_x", "θ_y", "θ_z",
@@ -90,22 +100,25 @@ int run_modes(const ModesOptions& o) {
       const auto& rim = s == 0 ? m.rim_left : m.rim_right;
       const auto& b = s == 0 ? m.bearing_left : m.bearing_right;
       if (s == 0)
-        fmt::print("{:>3} {:>9.2f} {:>2} {:<8} {:<10} {:>4}", i + 1, m.frequency_hz, m.harmonic,
-                   mw::to_string(m.kind), mw::to_string(m.plane), "L");
+        fmt::print(say, "{:>3} {:>9.2f} {:>2} {:<8} {:<10} {:>4}", i + 1, m.frequency_hz,
+                   m.harmonic, mw::to_string(m.kind), mw::to_string(m.plane), "L");
       else
-        fmt::print("{:>3} {:>9} {:>2} {:<8} {:<10} {:>4}", "", "", "", "", "", "R");
-      for (double v : rim) fmt::print(" {:>10.3e}", v);
-      fmt::print(" ");
-      for (double v : b) fmt::print(" {:>10.3e}", v);
-      if (s == 0) fmt::print(" {:>8.3f}", m.rim_fit_residual);
-      fmt::print("\n");
+        fmt::print(say, "{:>3} {:>9} {:>2} {:<8} {:<10} {:>4}", "", "", "", "", "", "R");
+      for (double v : rim) fmt::print(say, " {:>10.3e}", v);
+      fmt::print(say, " ");
+      for (double v : b) fmt::print(say, " {:>10.3e}", v);
+      if (s == 0) fmt::print(say, " {:>8.3f}", m.rim_fit_residual);
+      fmt::print(say, "\n");
     }
   }
-  railflex::io::write_modal_file(o.out, data);
-  fmt::print("wrote {} ({} modes up to {} Hz)\n", o.out, data.modes.size(), c.options.fmax_hz);
+  if (railflex::io::is_stdout(o.out))
+    railflex::io::write_file_atomically("-", railflex::io::modal_data_to_json(data));
+  else
+    railflex::io::write_modal_file(o.out, data);
+  fmt::print(say, "wrote {} ({} modes up to {} Hz)\n", o.out, data.modes.size(), c.options.fmax_hz);
   if (!o.shapes.empty()) {
     write_shapes(o.shapes, r);
-    fmt::print("wrote {} (mesh and mode shapes for scripts/plot_modes.py)\n", o.shapes);
+    fmt::print(say, "wrote {} (mesh and mode shapes for scripts/plot_modes.py)\n", o.shapes);
   }
   return 0;
 }
@@ -121,7 +134,8 @@ const bool registered = railflex::cli::register_command(
                      "highest frequency kept, Hz (default: modes.fmax_hz of the file, 600)");
       app.add_option("--harmonics", o->harmonics, "Fourier harmonics about the axle, e.g. 0,1")
           ->delimiter(',');
-      app.add_option("--out", o->out, "modal JSON output file")->capture_default_str();
+      app.add_option("--out", o->out, "modal JSON output file (- : standard output)")
+          ->capture_default_str();
       app.add_option("--shapes", o->shapes,
                      "also write the mesh and mode shapes (JSON) for plotting");
       app.add_option("--set", o->set, "override a file value, key=value (repeatable)");

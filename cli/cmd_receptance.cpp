@@ -48,6 +48,7 @@ int run_receptance(const ReceptanceOptions& o) {
   if (count > 1e6)
     throw InputError(fmt::format("--f-step {}: more than 1e6 frequencies", o.f_step));
 
+  if (!o.out.empty()) io::check_output_file(o.out, "--out");
   const model::TrackParams params = io::read_track_file(o.track, o.set);
   const model::TrackModel track(params);
   const model::Rail rail = o.rail == "left" ? model::Rail::left : model::Rail::right;
@@ -68,10 +69,10 @@ int run_receptance(const ReceptanceOptions& o) {
     const double row[3] = {f[i], std::abs(alpha[i]), std::arg(alpha[i])};
     io::write_csv_row(text, row);
   }
-  if (o.out.empty()) {
-    std::cout << text.str();
+  if (o.out.empty() || io::is_stdout(o.out)) {
+    io::write_file_atomically("-", text.str());
   } else {
-    io::write_file_atomically(o.out, text.str());
+    io::write_file_atomically(o.out, text.str(), "--out");
     fmt::print(stderr,
                "railflex receptance: wrote {} ({} frequencies; track {}, {} rail, {}, x = {} m, {} "
                "DOFs)\n",
@@ -93,8 +94,9 @@ const bool registered = cli::register_command(
       app.add_option("--f-from", o->f_from, "first frequency [Hz]");
       app.add_option("--f-to", o->f_to, "last frequency [Hz]");
       app.add_option("--f-step", o->f_step, "frequency step [Hz]");
-      app.add_option("--out", o->out,
-                     "CSV file (f_hz, receptance_m_per_n, phase_rad); stdout if absent");
+      app.add_option(
+          "--out", o->out,
+          "CSV file (f_hz, receptance_m_per_n, phase_rad); standard output if absent or -");
       app.add_option("--set", o->set, "override a track key, e.g. --set pad.kz=1.2e8");
       return [o] { return run_receptance(*o); };
     });

@@ -2,10 +2,13 @@
 // [--check] [--resolve]`: the coupled vehicle-track simulation of a run case (docs/run.md).
 #include <fmt/format.h>
 
+#include <cstring>
 #include <iostream>
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/interrupt.hpp"
+#include "io/atomic_file.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "run/run_driver.hpp"
@@ -23,6 +26,7 @@ struct RunOptions {
   bool check = false;
   bool resolve = false;
   bool quiet = false;
+  double max_output = 4e9;
 };
 
 void print_case(const railflex::io::RunCase& c) {
@@ -73,6 +77,7 @@ int run(const RunOptions& o) {
   namespace rr = railflex::run;
   auto set = o.set;
   if (!o.solver.empty()) set.push_back("solver.name=" + o.solver);
+  railflex::cli::install_interrupt_handlers();
   const auto c = railflex::io::load_run_case(o.case_file, set, o.t_end);
   if (o.resolve) {
     std::cout << c.resolved_toml;
@@ -82,6 +87,7 @@ int run(const RunOptions& o) {
     print_case(c);
     return 0;
   }
+  railflex::io::check_output_dir(o.out, "--out");
   auto system = rr::for_integrator(rr::make_system(c), c.solver.name);
   auto integrator =
       railflex::solvers::make_integrator(c.solver.name, rr::integrator_options(c.solver, *system));
@@ -95,7 +101,20 @@ int run(const RunOptions& o) {
   d.inputs = c.inputs;
   d.spectrum_channels = {"w1l_normal_force", "w1l_vertical_force", "w1l_lateral_force"};
   d.progress = o.quiet ? nullptr : &std::cerr;
+  if (!(o.max_output >= 0.0))
+    throw railflex::InputError(fmt::format(
+        "option --max-output: expected bytes >= 0 (0: no limit), got {}", o.max_output));
+  d.max_output_bytes = o.max_output;
+  d.stop_requested = railflex::cli::interrupt_poll();
   const auto r = rr::run_simulation(*system, *integrator, d);
+  if (r.interrupted_by != 0) {
+    std::cerr << fmt::format(
+        "railflex run: interrupted by {} at t = {:.9g} s; time histories up to t = {:.6g} s kept "
+        "in {}; statistics in {}\n",
+        strsignal(r.interrupted_by), r.stats.t, r.t_reached,
+        (d.out_dir / "timeseries.csv.partial").string(), (d.out_dir / "failure.json").string());
+    return 128 + r.interrupted_by;
+  }
   if (!r.ok) {
     std::cerr << fmt::format("railflex run: solver failure at t = {:.9g} s ({}): {}\n", r.stats.t,
                              r.failure_flag, r.failure);
@@ -112,7 +131,7 @@ int run(const RunOptions& o) {
     std::cerr << fmt::format("  time histories up to t = {:.6g} s kept in {}; diagnostic in {}\n",
                              r.t_reached, (d.out_dir / "timeseries.csv.partial").string(),
                              (d.out_dir / "failure.json").string());
-    return 3;
+    return railflex::cli::kExitSolverFailure;
   }
   print_summary(r);
   // A loaded contact point displaced by a fourth minimum (more than 3 per wheel) is a model
@@ -145,6 +164,9 @@ const bool registered = railflex::cli::register_command(
                    "validate the case and print its self-contained resolved form (as "
                    "DIR/case.resolved.toml) to stdout, without simulating");
       app.add_flag("--quiet", o->quiet, "no progress line");
+      app.add_option("--max-output", o->max_output,
+                     "refuse a run whose time series would exceed this many bytes (0: no limit)")
+          ->capture_default_str();
       return [o] { return run(*o); };
     });
 

@@ -7,6 +7,8 @@
 #include <map>
 
 #include "cli/command.hpp"
+#include "cli/interrupt.hpp"
+#include "io/atomic_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::cli {
@@ -46,18 +48,34 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : cli::kExitBadInput;
   }
 
+  // Exit codes: docs/exit-codes.md.
   try {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
   } catch (const InputError& e) {
     std::cerr << "railflex: error: " << e.what() << '\n';
-    return 2;
+    return cli::kExitBadInput;
+  } catch (const cli::Interrupted& e) {
+    std::cerr << "railflex: " << e.what() << '\n';
+    return cli::interrupt_exit_code();
+  } catch (const io::OutputError& e) {
+    std::cerr << "railflex: cannot write the output: " << e.what() << '\n';
+    return cli::kExitOutput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "railflex: cannot write the output: " << e.code().message();
+    if (!e.path1().empty()) std::cerr << ": '" << e.path1().string() << "'";
+    if (!e.path2().empty()) std::cerr << " -> '" << e.path2().string() << "'";
+    std::cerr << '\n';
+    return cli::kExitOutput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "railflex: failed: out of memory\n";
+    return cli::kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "railflex: failed: " << e.what() << '\n';
-    return 1;
+    return cli::kExitInternal;
   }
   return 0;
 }

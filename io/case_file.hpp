@@ -29,6 +29,9 @@
 
 namespace railflex::io {
 
+// Levenshtein distance (for "did you mean" hints).
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
 class CaseFile;
 struct CaseKey;
 

@@ -428,8 +428,9 @@ void contact_keys(Table& t) {
            "Hunt-Crossley contact damping; 0 = none");
   t.choice("contact.creep", "creep law", {"kalker", "she", "fastsim", "polach"}, def("she"),
            "tangential law: Kalker linear, Kalker + Shen-Hedrick-Elkins, FASTSIM, Polach");
-  t.number("contact.friction", "1", def(c.friction), gt(0),
-           "friction coefficient mu; for a frictionless study set contact.tangential = false");
+  t.number("contact.friction", "1", def(c.friction), open_closed(0, 1),
+           "friction coefficient mu (wheel-rail: about 0.05 wet to 0.6 dry); for a frictionless "
+           "study set contact.tangential = false");
   t.boolean("contact.tangential", def(c.tangential), "false: normal contact only, no creep forces");
   t.number("contact.second_point_gap", "m", def(c.second_point_gap), gt(0),
            "a candidate becomes a wheel's extra contact point below this gap, leaves above "
@@ -608,7 +609,8 @@ void irregularity_keys(Table& t) {
   t.choice(i + "type", "irregularity type", {"harmonic", "psd", "measured"}, required(),
            "harmonic wave, random PSD realisation, or measured CSV data");
   t.when("type = \"harmonic\"");
-  t.number(i + "wavelength", "m", required(), gt(0), "wavelength");
+  t.number(i + "wavelength", "m", required(), closed(1e-3, 1e4),
+           "wavelength (1 mm, below the shortest corrugation, to 10 km)");
   t.number(i + "amplitude", "m", required(), any(), "semi-amplitude");
   t.choice(i + "component", "irregularity component",
            {"vertical", "alignment", "lateral", "cross_level", "gauge"}, def("vertical"),
@@ -633,7 +635,8 @@ void irregularity_keys(Table& t) {
   t.integer(i + "n_waves", def(p.n_waves), closed(1, 1e7), "frequency bins per component");
   t.integer(i + "seed", def(p.seed), closed(0, 9007199254740992.0),
             "random seed of the phases; same seed, same track");
-  t.number(i + "scale", "1", def(p.scale), any(), "multiplies every amplitude");
+  t.number(i + "scale", "1", def(p.scale), ge(0),
+           "multiplies every amplitude (another seed, not a negative scale, gives another track)");
   t.number(i + "tabulate_step", "m", def(0.0), ge(0),
            "0: exact series; > 0: cubic Hermite table of this step, <= lambda_min / 8");
   t.number(i + "x_begin", "m", optional("required when tabulating"), any(),
@@ -651,15 +654,20 @@ void irregularity_keys(Table& t) {
 void run_keys(Table& t) {
   const model::SystemConfig sc;
   t.table("run", required(), "the run");
-  t.number("run.speed", "m/s", required(), gt(0), "forward speed of the vehicle");
+  t.number("run.speed", "m/s", required(), closed(0.1, 200),
+           "forward speed of the vehicle (0.36 to 720 km/h)");
   t.number("run.t_end", "s", required(), gt(0), "simulated time");
   t.number("run.transient", "s", def(0.0), ge(0),
            "start excluded from statistics and spectra, < run.t_end");
-  t.number("run.sample_rate", "Hz", required(), gt(0), "output sampling rate of the channels");
+  t.number("run.sample_rate", "Hz", required(), gt(0),
+           "output sampling rate of the channels (railflex run --max-output bounds the size of "
+           "the time series)");
   t.number("run.x_start", "m",
            derived("FE end zone (track.ends.damping_zone_length) + vehicle.bogie.semi_spacing + "
                    "vehicle.wheelset.semi_wheelbase + 5 m"),
-           any(), "track position of the vehicle centre at t = 0");
+           closed(-1e5, 1e5),
+           "track position of the vehicle centre at t = 0 (within 100 km: the track coordinate "
+           "keeps 1e-11 m of precision)");
   t.number("run.fade_in", "m", def(2.0), ge(0),
            "irregularities fade in (raised cosine) over this length from the leading wheelset's "
            "start");
@@ -671,7 +679,8 @@ void run_keys(Table& t) {
   t.choice("solver.name", "integrator",
            {"ida", "cvode", "dopri5", "rk4", "rosenbrock4", "zhai", "genalpha", "newmark"},
            def(s.name), "time integrator, docs/solver-comparison.md");
-  t.number("solver.rtol", "1", def(s.rtol), gt(0), "relative tolerance");
+  t.number("solver.rtol", "1", def(s.rtol), closed(1e-14, 0.1),
+           "relative tolerance (1e-14, near round-off, to 0.1)");
   t.number("solver.atol", "m or rad", def(s.atol), gt(0),
            "absolute tolerance of the positions and contact parameters");
   t.number("solver.atol_velocity", "m/s or rad/s", def(s.atol_velocity), ge(0),

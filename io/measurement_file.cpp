@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -63,10 +64,18 @@ MeasuredSeries read_measurement_csv(const std::filesystem::path& path,
     if (field.empty() || end == s || *end != '\0')
       throw InputError(fmt::format("{}:{}: column \"{}\": \"{}\" is not a number", path.string(),
                                    line_no, name, field));
+    if (!std::isfinite(v))
+      throw InputError(fmt::format(
+          "{}:{}: column \"{}\": \"{}\" is not a finite number (a gap in a record must be cut "
+          "out with --t-begin/--t-end, not written as NaN or inf)",
+          path.string(), line_no, name, field));
     return v;
   };
-  long line_no = 1;
-  double t_prev = -1e300;
+  if (!(t_begin <= t_end) || std::isnan(t_begin) || std::isnan(t_end))
+    throw InputError(fmt::format("{}: the time window [{}, {}] s is not a range of times",
+                                 path.string(), t_begin, t_end));
+  long line_no = 1, rows = 0;
+  double t_prev = -1e300, t_first = 0.0;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r") continue;
@@ -78,14 +87,20 @@ MeasuredSeries read_measurement_csv(const std::filesystem::path& path,
     if (!(t > t_prev))
       throw InputError(fmt::format("{}:{}: time {} does not increase", path.string(), line_no, t));
     t_prev = t;
+    if (rows++ == 0) t_first = t;
     if (t < t_begin || t > t_end) continue;
     m.times.push_back(t);
     for (std::size_t k = 0; k < col.size(); ++k)
       m.columns[k].push_back(number(f[col[k]], line_no, channels[k]));
   }
+  if (rows == 0)
+    throw InputError(
+        fmt::format("{}: no data rows after the header (expected rows t,<channel>,... of numbers)",
+                    path.string()));
   if (m.times.empty())
     throw InputError(
-        fmt::format("{}: no samples with {} <= t <= {}", path.string(), t_begin, t_end));
+        fmt::format("{}: none of its {} samples ({} to {} s) lies in the time window [{}, {}] s",
+                    path.string(), rows, t_first, t_prev, t_begin, t_end));
   return m;
 }
 

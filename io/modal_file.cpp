@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "io/case_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -104,6 +105,30 @@ void write_modal_file(const std::filesystem::path& path, const mw::WheelsetModal
   write_file_atomically(path, modal_data_to_json(d));
 }
 
+namespace {
+
+// The keys of a JSON object must be known (as the case's TOML keys are): a misspelt key
+// ("damping_ration") would otherwise leave its value at the default.
+void check_keys(const json& j, std::initializer_list<const char*> known, const std::string& where) {
+  for (const auto& [key, value] : j.items()) {
+    bool ok = false;
+    std::string hint;
+    std::size_t best = 4;
+    for (const char* k : known) {
+      if (key == k) ok = true;
+      const std::size_t d = edit_distance(key, k);
+      if (d < best) best = d, hint = fmt::format(" (did you mean '{}'?)", k);
+    }
+    if (!ok)
+      throw InputError(fmt::format("{}: unknown key '{}'{}; expected one of {}", where, key, hint,
+                                   fmt::join(known, ", ")));
+  }
+}
+
+mw::WheelsetModalData parse_modal_object(const json& j, const std::string& name);
+
+}  // namespace
+
 mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string& name) {
   json j;
   try {
@@ -113,6 +138,23 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
   }
   if (!j.is_object())
     throw InputError(fmt::format("{}: expected a JSON object at the top level", name));
+  try {
+    return parse_modal_object(j, name);
+  } catch (const json::exception& e) {
+    // A value of the wrong JSON type where a reader expected another.
+    std::string what = e.what();
+    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw InputError(fmt::format("{}: a value has the wrong type ({})", name, what));
+  }
+}
+
+namespace {
+
+mw::WheelsetModalData parse_modal_object(const json& j, const std::string& name) {
+  check_keys(j,
+             {"format", "version", "source", "units", "frame", "note", "wheelset",
+              "interface_nodes", "modes"},
+             name);
   if (j.contains("format") && j["format"] != kModalFormat)
     throw InputError(
         fmt::format("{}: 'format' is {}, expected \"{}\"", name, j["format"].dump(), kModalFormat));
@@ -124,6 +166,9 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
   d.source = j.value("source", std::string{});
   if (j.contains("wheelset")) {
     const json& w = j["wheelset"];
+    if (!w.is_object()) throw InputError(fmt::format("{}: 'wheelset' must be an object", name));
+    check_keys(w, {"mass_kg", "inertia_kgm2", "centre_of_mass_m", "attachment_mass_kg"},
+               name + ": wheelset");
     const double zero = 0.0;
     d.mass = get_number(w, "mass_kg", name + ": wheelset", &zero);
     if (!(d.mass >= 0.0) || !std::isfinite(d.mass))
@@ -146,6 +191,10 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
                     name));
   const json& in = j["interface_nodes"];
   const std::string iw = name + ": interface_nodes";
+  check_keys(in,
+             {"contact_left", "contact_right", "bearing_left", "bearing_right", "rim_section_left",
+              "rim_section_right"},
+             iw);
   d.contact_left = get_array<3>(in, "contact_left", iw);
   d.contact_right = get_array<3>(in, "contact_right", iw);
   d.bearing_left = get_array<3>(in, "bearing_left", iw);
@@ -168,6 +217,10 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
     const json& e = j["modes"][i];
     const std::string w = fmt::format("{}: modes[{}]", name, i);
     if (!e.is_object()) throw InputError(w + ": expected an object");
+    check_keys(e,
+               {"frequency_hz", "damping_ratio", "harmonic", "kind", "plane", "modal_mass",
+                "rim_left", "rim_right", "bearing_left", "bearing_right", "rim_fit_residual"},
+               w);
     mw::WheelsetMode m;
     m.frequency_hz = get_number(e, "frequency_hz", w);
     if (!(m.frequency_hz > 0)) throw InputError(w + ": 'frequency_hz' must be > 0");
@@ -201,6 +254,8 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
   }
   return d;
 }
+
+}  // namespace
 
 mw::WheelsetModalData read_modal_file(const std::filesystem::path& path) {
   std::ifstream in(path);

@@ -255,7 +255,16 @@ void read_wheelset(CaseFile& file, const fs::path& base, RunCase& c) {
   w.model = static_cast<model::WheelsetModel>(model_number);
   if (const auto modes = t.find<std::vector<int>>("modes"); modes && !modes->empty()) {
     w.model = model::WheelsetModel::kExplicit;
-    for (int k : *modes) w.modes.push_back(k - 1);  // case: 1-based; model: 0-based
+    for (std::size_t i = 0; i < modes->size(); ++i) {
+      const int k = (*modes)[i];
+      for (std::size_t j = 0; j < i; ++j)
+        if ((*modes)[j] == k)
+          throw InputError(fmt::format(
+              "{}: wheelset.modes lists mode {} twice (positions {} and {}); each mode can be "
+              "listed once (a repeated mode would count its participation twice)",
+              t.where("modes"), k, j + 1, i + 1));
+      w.modes.push_back(k - 1);  // case: 1-based; model: 0-based
+    }
   }
   if (t.has("modal_file")) c.modal_file = t.data_file("modal_file", base, "modal file");
   t.allow("modal_file");
@@ -468,6 +477,20 @@ RunCase load_run_case(const fs::path& path, const std::vector<std::string>& over
     s.irregularity = std::make_shared<model::FadedIrregularity>(
         c.irregularity, s.start_position + vehicle_half_length(s.vehicle), fade_in);
   read_solver(file, c.solver);
+  if (is_fixed_step_solver(c.solver.name)) {
+    const double interval = 1.0 / c.run.sample_rate;
+    if (c.solver.step > c.run.t_end)
+      throw InputError(fmt::format(
+          "solver.step = {} s is longer than the run (run.t_end = {} s): the integrator would "
+          "take at most one step; give a step below the output interval 1/run.sample_rate = {} s",
+          c.solver.step, c.run.t_end, interval));
+    if (c.solver.step > interval * (1.0 + 1e-9))
+      throw InputError(fmt::format(
+          "solver.step = {} s is longer than the output interval 1/run.sample_rate = {} s: the "
+          "outputs between two steps would only be interpolated; give solver.step <= {} s or a "
+          "lower run.sample_rate",
+          c.solver.step, interval, interval));
+  }
   file.check_all_used();
 
   // Cross-checks of the whole case.

@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/output_lock.hpp"
 #include "io/run_info.hpp"
 #include "model/common/errors.hpp"
 
@@ -55,6 +58,10 @@ std::vector<ChannelStatistics> RunningStatistics::result() const {
     s.rms = std::sqrt(sum2_[i] / n);
   }
   return out;
+}
+
+double estimated_output_bytes(double samples, std::size_t channels) {
+  return samples * 19.0 * static_cast<double>(channels + 1);
 }
 
 std::pair<std::string, std::string> split_channel_name(const std::string& name) {
@@ -159,23 +166,55 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   if (rep.units.size() != nc)
     throw std::logic_error(fmt::format("{} output units for {} channels", rep.units.size(), nc));
 
-  fs::create_directories(o.out_dir);
-  // Results of an earlier run in DIR must not pass for this run's.
-  for (const char* f : {"timeseries.csv", "timeseries.csv.partial", "summary.json", "failure.json"})
+  // Size of the outputs before anything is allocated or written.
+  const double samples_expected = std::floor((o.t_end - t0) * o.sample_rate * (1.0 + 1e-12)) + 1.0;
+  const double bytes = estimated_output_bytes(samples_expected, nc);
+  if (o.max_output_bytes > 0.0 && bytes > o.max_output_bytes)
+    throw InputError(fmt::format(
+        "the run would write about {:.3g} GB of time series ({:.4g} samples of {} channels at "
+        "run.sample_rate = {} Hz over {} s), above the limit of {:.3g} GB: lower run.sample_rate "
+        "or run.t_end, or raise the limit with --max-output BYTES (0: none)",
+        bytes * 1e-9, samples_expected, nc, o.sample_rate, o.t_end - t0,
+        o.max_output_bytes * 1e-9));
+  // Kept in memory: the output times and the post-transient samples of the spectrum channels.
+  const double memory =
+      samples_expected * 8.0 * (1.0 + static_cast<double>(o.spectrum_channels.size()));
+  if (memory > 8e9)
+    throw InputError(fmt::format(
+        "the run would keep about {:.3g} GB in memory for {:.4g} output samples (output times "
+        "and spectra), above the limit of 8 GB: lower run.sample_rate or run.t_end",
+        memory * 1e-9, samples_expected));
+
+  // DIR holds one run's files at a time: locked for the whole run, earlier results removed
+  // (the completion markers first), this run's files staged in DIR/incomplete and moved in
+  // together at the end.
+  io::prepare_output_dir(o.out_dir, "--out");
+  io::OutputLock lock(o.out_dir, "run.lock", "run");
+  for (const char* f : {"summary.json", "failure.json", "timeseries.csv", "timeseries.csv.partial",
+                        "case.resolved.toml"}) {
+    io::check_output_file(o.out_dir / f, "output file");
     fs::remove(o.out_dir / f);
+  }
+  const fs::path staging = o.out_dir / "incomplete";
+  if (fs::is_symlink(staging) || (fs::exists(staging) && !fs::is_directory(staging)))
+    throw InputError(
+        fmt::format("'{}' is not a directory of railflex run: remove it", staging.string()));
+  fs::remove_all(staging);
+  fs::create_directory(staging);
   if (!o.resolved_case_toml.empty())
-    io::write_file_atomically(o.out_dir / "case.resolved.toml", o.resolved_case_toml);
+    io::write_file_atomically(staging / "case.resolved.toml", o.resolved_case_toml);
 
   // Output times t0 + k / fs (k integer: no accumulated round-off), up to t_end.
   const double dt = 1.0 / o.sample_rate;
   solvers::SolveRequest req;
   req.t_end = o.t_end;
+  req.output_times.reserve(static_cast<std::size_t>(samples_expected));
   for (long k = 0;; ++k) {
     const double t = t0 + static_cast<double>(k) * dt;
     if (t > o.t_end * (1.0 + 1e-12)) break;
     req.output_times.push_back(std::min(t, o.t_end));
   }
-  req.observe_steps = true;  // to count steps for the progress line
+  req.observe_steps = true;  // to count steps for the progress line, and to poll stop_requested
 
   // Spectrum channels: indices and their post-transient samples.
   std::vector<std::size_t> spec_idx;
@@ -184,8 +223,9 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
       if (rep.channels[i] == c) spec_idx.push_back(i);
   std::vector<std::vector<double>> spec(spec_idx.size());
 
-  io::AtomicFile csv(o.out_dir / "timeseries.csv");
-  auto& out = csv.stream();
+  const fs::path partial = staging / "timeseries.csv.partial";
+  std::ofstream out(partial, std::ios::out | std::ios::trunc | std::ios::binary);
+  if (!out) throw io::OutputError(fmt::format("cannot create '{}'", partial.string()));
   out << std::setprecision(12);
   {
     std::vector<std::string> header{"t"};
@@ -231,6 +271,12 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
         for (std::size_t j = 0; j < spec_idx.size(); ++j) spec[j].push_back(channels[spec_idx[j]]);
       }
     }
+    if (o.stop_requested) {
+      if (const int sig = o.stop_requested(); sig != 0) {
+        rep.interrupted_by = sig;
+        return false;
+      }
+    }
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_flush).count() >= o.flush_interval_s) {
       out.flush();
@@ -262,7 +308,12 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   try {
     auto result = integrator.solve(system, req);
     rep.stats = result.stats;
-    rep.ok = true;
+    rep.ok = rep.interrupted_by == 0;
+    if (rep.interrupted_by != 0) {
+      rep.failure =
+          fmt::format("interrupted by {} at t = {} s", strsignal(rep.interrupted_by), result.t);
+      rep.failure_flag = "interrupted";
+    }
   } catch (const InputError&) {
     throw;
   } catch (const solvers::IntegrationError& e) {
@@ -299,11 +350,24 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   }
   summary["inputs"] = inputs_json(o.inputs);
 
+  out.flush();
+  const bool written = static_cast<bool>(out);
+  out.close();
+  if (!written)
+    throw io::OutputError(
+        fmt::format("writing '{}' failed (disk full or I/O error)", partial.string()));
+  // This run's files from the staging directory into DIR, the marker of the outcome last.
+  auto move_in = [&](const fs::path& from, const fs::path& to) {
+    if (fs::exists(from)) io::rename_checked(from, to);
+  };
+  move_in(staging / "case.resolved.toml", o.out_dir / "case.resolved.toml");
+
   if (!rep.ok) {
-    out.flush();
-    csv.keep_partial();
+    move_in(partial, o.out_dir / "timeseries.csv.partial");
     nlohmann::json f = summary;
     f["format"] = "railflex-run-failure";
+    f["status"] = rep.interrupted_by != 0 ? "interrupted" : "solver_failure";
+    if (rep.interrupted_by != 0) f["signal"] = sigabbrev_np(rep.interrupted_by);
     f["failure"] = {{"t_s", num(rep.stats.t != 0.0 ? rep.stats.t : rep.t_reached)},
                     {"flag", rep.failure_flag},
                     {"message", rep.failure},
@@ -319,10 +383,11 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
     f["channels_so_far"] = channels_json();
     f["case"] = case_json(o.resolved_case_toml);
     io::write_file_atomically(o.out_dir / "failure.json", f.dump(2) + "\n");
+    fs::remove_all(staging);
     return rep;
   }
 
-  csv.commit();
+  move_in(partial, o.out_dir / "timeseries.csv");
   if (!spec_idx.empty() && spec[0].size() >= 8) {
     for (std::size_t j = 0; j < spec_idx.size(); ++j) {
       const auto s = amplitude_spectrum(spec[j], o.sample_rate);
@@ -348,7 +413,9 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   summary["spectral_peaks"] = pk;
   summary["spectral_resolution_hz"] = rep.spectral_resolution;
   summary["case"] = case_json(o.resolved_case_toml);
+  summary["status"] = "ok";
   io::write_file_atomically(o.out_dir / "summary.json", summary.dump(2) + "\n");
+  fs::remove_all(staging);
   return rep;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 // The simulation driver behind `railflex run`, generic over model::DaeSystem and
 // solvers::Integrator: samples the system's output channels at a fixed rate,
-// streams them to DIR/timeseries.csv.partial (renamed to timeseries.csv on
-// success), keeps per-channel statistics over the non-transient part, computes
-// spectra of chosen channels, writes DIR/summary.json, and on a solver failure
-// keeps the partial time histories and writes DIR/failure.json. docs/run.md.
+// streams them to DIR/incomplete/timeseries.csv.partial, keeps per-channel statistics
+// over the non-transient part, computes spectra of chosen channels and, at the end,
+// moves the run's files into DIR together (timeseries.csv, case.resolved.toml, then
+// summary.json last); on a solver failure or an interrupt it keeps the partial time
+// histories (DIR/timeseries.csv.partial) and writes DIR/failure.json. DIR is locked
+// (DIR/run.lock) for the whole run. docs/run.md.
 
 #include <cstddef>
 #include <filesystem>
@@ -55,7 +57,16 @@ struct DriverOptions {
   std::ostream* progress = nullptr;  // progress line (e.g. &std::cerr); null: silent
   double progress_interval_s = 0.5;  // wall seconds between progress updates
   double flush_interval_s = 1.0;     // wall seconds between flushes of the partial CSV
+  // Polled at every step: a non-zero value (the signal number) stops the run at that step,
+  // which is then reported as interrupted (failure.json "status": "interrupted").
+  std::function<int()> stop_requested;
+  // Refuse a run whose estimated timeseries.csv is larger (bytes; 0: no limit).
+  double max_output_bytes = 4e9;
 };
+
+// Upper estimate of the bytes of timeseries.csv: samples x (channels + 1) numbers of at most
+// 19 characters (12 significant digits, sign, point, exponent, separator).
+double estimated_output_bytes(double samples, std::size_t channels);
 
 struct ChannelPeaks {
   std::string channel;
@@ -77,6 +88,7 @@ struct RunReport {
   // On failure: the message and the dominant error component (solvers::ErrorComponent).
   std::string failure, failure_flag;
   solvers::ErrorComponent worst;
+  int interrupted_by = 0;  // signal that stopped the run (0: none)
 };
 
 // Runs the solve and writes the outputs. Does not throw for a solver or model

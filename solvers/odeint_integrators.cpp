@@ -135,7 +135,7 @@ struct Driver {
   }
 };
 
-// Adaptive dense-output loop shared by dopri5 and rosenbrock4.
+// Adaptive dense-output loop of dopri5 (explicit: with the step-size collapse check).
 template <class Stepper, class Sys, class Vec>
 SolveResult run_dense(Driver& d, Stepper& stepper, Sys&& sys, Vec x0) {
   const double tend = d.request.t_end;
@@ -154,6 +154,8 @@ SolveResult run_dense(Driver& d, Stepper& stepper, Sys&& sys, Vec x0) {
   stepper.initialize(x0, d.t0, d.first_step());
   const detail::DivergenceCheck div(d.o, to_span(x0));
   std::vector<double> scratch(d.form.size());
+  constexpr long kWindow = 101;
+  std::vector<double> window(static_cast<std::size_t>(kWindow), d.t0);
   try {
     while (stepper.current_time() < tend) {
       if (d.steps >= d.o.max_steps)
@@ -161,6 +163,22 @@ SolveResult run_dense(Driver& d, Stepper& stepper, Sys&& sys, Vec x0) {
       stepper.do_step(sys);
       ++d.steps;
       d.t = std::min(stepper.current_time(), tend);
+      // Step-size collapse: at the mean step of the last kWindow steps the rest of the run
+      // would take more than max_steps. An explicit method on a stiff problem is held to its
+      // stability limit (h ~ 1/|lambda_max|): reported at once as unstable instead of
+      // crawling until max_steps.
+      window[static_cast<std::size_t>(d.steps % kWindow)] = d.t;
+      if (d.steps > kWindow) {
+        const double t_old = window[static_cast<std::size_t>((d.steps + 1) % kWindow)];
+        const double h_mean = (d.t - t_old) / static_cast<double>(kWindow - 1);
+        const double projected = static_cast<double>(d.steps) + (tend - d.t) / h_mean;
+        if (h_mean > 0.0 && projected > static_cast<double>(d.o.max_steps))
+          d.fail(kUnstableFlag,
+                 fmt::format("step-size collapse: mean step {:.3g} s over the last {} steps, "
+                             "{:.3g} steps projected for the run (max_steps = {}); the problem "
+                             "is stiff for an explicit method",
+                             h_mean, kWindow - 1, projected, d.o.max_steps));
+      }
       if (!div.ok(to_span(stepper.current_state())))
         d.fail(kUnstableFlag, "the state diverged or became non-finite");
       d.completed(stepper.current_time(), to_span(stepper.current_state()));

@@ -423,7 +423,9 @@ class Sweep {
       }
       return;
     }
-    if (!o_.retry_failed && fs::is_regular_file(p.dir / "failure.json")) {
+    // An interrupted run (failure.json "status": "interrupted") is not a result: run it again.
+    if (!o_.retry_failed && fs::is_regular_file(p.dir / "failure.json") &&
+        read_json(p.dir / "failure.json").value_or(json()).value("status", "") != "interrupted") {
       record_failure(p);
       p.exit_code = 3;
       p.reused = true;

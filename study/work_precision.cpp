@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -43,9 +47,11 @@ std::unique_ptr<model::DaeSystem> build(const CompareSpec& spec, const std::stri
 }
 
 // Integrates a built system; cpu_s is the CPU time of the solve alone.
-// The channel values sampled so far stay in `run` if the solve throws.
+// The channel values sampled so far stay in `run` if the solve throws. `label`: the progress
+// line's name of the run (empty: none).
 void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
-            Integrator& integrator, double& cpu_s, Run& run, double budget_s = 0.0) {
+            Integrator& integrator, double& cpu_s, Run& run, double budget_s = 0.0,
+            const std::string& label = {}) {
   const std::size_t c = find_channel(*system, spec.channel);
   std::vector<double> out(system->output_names().size());
   run.values.clear();
@@ -54,8 +60,27 @@ void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
   req.t_end = spec.t_end;
   req.output_times = spec.output_times;
   for (double& t : req.output_times) t = std::min(t, spec.t_end);  // round-off at the end
+  req.observe_steps = static_cast<bool>(spec.stop_requested) || (spec.progress && !label.empty());
   const double c0 = cpu_seconds();
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_line = wall0;
+  int stopped_by = 0;
+  std::size_t next_out = 0;
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
+    if (spec.stop_requested && (stopped_by = spec.stop_requested()) != 0) return false;
+    if (spec.progress && !label.empty()) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_line).count() >= 2.0) {
+        *spec.progress << fmt::format("{}: t = {:.6g} / {:.6g} s, wall {:.0f} s\n", label, t,
+                                      spec.t_end,
+                                      std::chrono::duration<double>(now - wall0).count())
+                       << std::flush;
+        last_line = now;
+      }
+    }
+    const bool is_output = next_out < req.output_times.size() && t == req.output_times[next_out];
+    if (!is_output) return true;  // an internal step (observe_steps)
+    ++next_out;
     system->outputs(t, y, yp, out);
     run.values.push_back(out[c]);
     return !(budget_s > 0.0 && cpu_seconds() - c0 > budget_s);
@@ -67,6 +92,10 @@ void sample(const CompareSpec& spec, std::unique_ptr<model::DaeSystem> system,
     throw;
   }
   cpu_s = cpu_seconds() - c0;
+  if (stopped_by != 0)
+    throw StopRequested(stopped_by,
+                        fmt::format("interrupted by {} during {}", strsignal(stopped_by),
+                                    label.empty() ? "a run" : label));
 }
 
 // A fixed-step explicit run that failed in the model after its channel had already left the
@@ -152,7 +181,8 @@ Reference compute_reference(const CompareSpec& spec) {
   auto integrator = make_integrator(spec.reference_solver, o);
   Run run;
   try {
-    sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s, run);
+    sample(spec, build(spec, spec.reference_solver), *integrator, ref.cpu_s, run, 0.0,
+           fmt::format("reference ({} at {:g})", spec.reference_solver, spec.reference_tol));
   } catch (const IntegrationError& e) {
     throw ModelError(fmt::format("the reference run ({} at {:g}) failed: {}", spec.reference_solver,
                                  spec.reference_tol, e.what()));
@@ -188,7 +218,8 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   try {
     auto integrator = make_integrator(solver, o);
     auto system = build(spec, solver);
-    sample(spec, std::move(system), *integrator, row.cpu_s, run, spec.max_cpu_s);
+    sample(spec, std::move(system), *integrator, row.cpu_s, run, spec.max_cpu_s,
+           fmt::format("{} at {:g}", solver, setting));
     row.steps = run.stats.steps;
     row.rhs_evals = run.stats.residual_evals + run.stats.fd_residual_evals;
     row.jac_evals = run.stats.jacobian_evals;
@@ -241,28 +272,111 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
 
 std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& ref,
                                     const std::function<void(const CompareRow&)>& progress) {
+  return run_compare_resumable(spec, ref, {}, [&](const CompareRow& r, bool) {
+    if (progress) progress(r);
+  });
+}
+
+const std::string& compare_csv_header() {
+  static const std::string h =
+      "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,"
+      "error_rms_dynamic\n";
+  return h;
+}
+
+std::string compare_csv_row(const CompareRow& r) {
+  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6e}", v) : std::string(); };
+  return fmt::format("{},{:g},{},{:.6f},{},{},{},{},{},{}\n", r.solver, r.setting, r.status,
+                     r.cpu_s, r.steps, r.rhs_evals, r.jac_evals, num(r.error_rms), num(r.error_max),
+                     num(r.error_rms_dynamic));
+}
+
+void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows) {
+  std::string s = compare_csv_header();
+  for (const auto& r : rows) s += compare_csv_row(r);
+  io::write_file_atomically(path, s, "compare.csv");
+}
+
+std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path) {
   std::vector<CompareRow> rows;
-  for (const auto& solver : spec.solvers) {
-    const auto& settings = is_fixed_step(solver) ? spec.steps : spec.tolerances;
-    for (double s : settings) {
-      rows.push_back(run_one(spec, ref, solver, s));
-      if (progress) progress(rows.back());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return rows;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind(compare_csv_header(), 0) != 0) return rows;
+  std::size_t at = compare_csv_header().size();
+  auto number = [](const std::string& f) {
+    if (f.empty()) return kNaN;
+    std::size_t used = 0;
+    const double v = std::stod(f, &used);
+    if (used != f.size()) throw std::invalid_argument(f);
+    return v;
+  };
+  while (at < text.size()) {
+    const auto nl = text.find('\n', at);
+    if (nl == std::string::npos) break;  // torn last line
+    std::vector<std::string> f;
+    std::stringstream line(text.substr(at, nl - at));
+    for (std::string item; std::getline(line, item, ',');) f.push_back(item);
+    if (text[nl - 1] == ',') f.emplace_back();
+    at = nl + 1;
+    if (f.size() != 10) continue;
+    try {
+      CompareRow r;
+      r.solver = f[0];
+      r.setting = number(f[1]);
+      r.status = f[2];
+      r.cpu_s = number(f[3]);
+      r.steps = std::stol(f[4]);
+      r.rhs_evals = std::stol(f[5]);
+      r.jac_evals = std::stol(f[6]);
+      r.error_rms = number(f[7]);
+      r.error_max = number(f[8]);
+      r.error_rms_dynamic = number(f[9]);
+      r.message = "(from an earlier comparison in the same directory)";
+      rows.push_back(r);
+    } catch (const std::exception&) {
+      // not a row of ours: skipped
     }
   }
   return rows;
 }
 
-void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows) {
-  std::ostringstream s;
-  s << "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,"
-       "error_rms_dynamic\n";
-  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6e}", v) : std::string(); };
-  for (const auto& r : rows)
-    s << r.solver << ',' << fmt::format("{:g}", r.setting) << ',' << r.status << ','
-      << fmt::format("{:.6f}", r.cpu_s) << ',' << r.steps << ',' << r.rhs_evals << ','
-      << r.jac_evals << ',' << num(r.error_rms) << ',' << num(r.error_max) << ','
-      << num(r.error_rms_dynamic) << '\n';
-  io::write_file_atomically(path, s.str());
+CompareCsv::CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume)
+    : path_(path) {
+  const auto key_file = path.parent_path() / "compare.key";
+  std::string old_key;
+  if (std::ifstream k(key_file); k) std::getline(k, old_key);
+  if (resume && old_key == key) resumed_ = read_compare_csv(path);
+  io::write_file_atomically(key_file, key + "\n", "compare.key");
+  // Start the file again with the resumed rows only (a torn line dropped).
+  write_compare_csv(path, resumed_);
+}
+
+void CompareCsv::append(const CompareRow& row) {
+  io::check_output_file(path_, "compare.csv");
+  std::ofstream out(path_, std::ios::app | std::ios::binary);
+  const std::string line = compare_csv_row(row);
+  out.write(line.data(), static_cast<std::streamsize>(line.size()));
+  out.flush();
+  if (!out) throw io::OutputError(fmt::format("appending to '{}' failed", path_.string()));
+}
+
+std::vector<CompareRow> run_compare_resumable(
+    const CompareSpec& spec, const Reference& ref, const std::vector<CompareRow>& done,
+    const std::function<void(const CompareRow&, bool resumed)>& sink) {
+  std::vector<CompareRow> rows;
+  for (const auto& solver : spec.solvers) {
+    const auto& settings = is_fixed_step(solver) ? spec.steps : spec.tolerances;
+    for (double s : settings) {
+      const auto old = std::find_if(done.begin(), done.end(), [&](const CompareRow& r) {
+        return r.solver == solver && fmt::format("{:g}", r.setting) == fmt::format("{:g}", s);
+      });
+      const bool resumed = old != done.end();
+      rows.push_back(resumed ? *old : run_one(spec, ref, solver, s));
+      if (sink) sink(rows.back(), resumed);
+    }
+  }
+  return rows;
 }
 
 }  // namespace railflex::study

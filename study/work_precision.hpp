@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,17 @@ struct CompareSpec {
   // stopped and recorded as `failed` ("CPU budget exceeded"). Not applied to the reference.
   double max_cpu_s = 0.0;
   std::filesystem::path cache_dir;  // empty: no cache
+  // Polled at every output and step: non-zero (a signal number) stops the current run, which
+  // then throws StopRequested (the rows finished so far are kept by the caller).
+  std::function<int()> stop_requested;
+  // Progress of the reference run (a line every 2 s of wall time); null: silent.
+  std::ostream* progress = nullptr;
+};
+
+// A run stopped by CompareSpec::stop_requested.
+struct StopRequested : std::runtime_error {
+  StopRequested(int s, const std::string& what) : std::runtime_error(what), signal(s) {}
+  int signal;
 };
 
 struct Reference {
@@ -90,5 +103,33 @@ std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& re
 // compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,
 // error_rms_dynamic
 void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows);
+// One row of compare.csv, with its newline.
+std::string compare_csv_row(const CompareRow& row);
+const std::string& compare_csv_header();
+// The complete rows of a compare.csv (a torn last line, e.g. after kill -9, is dropped);
+// empty if the file is absent or its header is not compare.csv's.
+std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path);
+
+// compare.csv written row by row as the settings finish, so that an interrupted comparison
+// keeps what it finished: `resume` keeps the rows of an earlier comparison with the same key
+// (study::reference_key: same case, channel, output times and reference; stored beside it in
+// compare.key) and run_compare_resumable() skips their settings.
+class CompareCsv {
+ public:
+  CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume);
+  const std::vector<CompareRow>& resumed() const { return resumed_; }
+  // Appends one complete row and flushes it.
+  void append(const CompareRow& row);
+
+ private:
+  std::filesystem::path path_;
+  std::vector<CompareRow> resumed_;
+};
+
+// run_compare with the settings that have a row in `done` taken from it; each new row goes to
+// `sink` as it finishes. Rows in the order of spec.solvers and their settings.
+std::vector<CompareRow> run_compare_resumable(
+    const CompareSpec& spec, const Reference& ref, const std::vector<CompareRow>& done,
+    const std::function<void(const CompareRow&, bool resumed)>& sink);
 
 }  // namespace railflex::study

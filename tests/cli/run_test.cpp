@@ -49,7 +49,7 @@ TEST_CASE("railflex run: bad input exits 2 and writes nothing", "[cli][run]") {
   fs::remove_all(out);
   Run r = run("run " + kCase + " --out " + out.string() + " --set run.speed=-1");
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("run.speed must be > 0"));
+  CHECK_THAT(r.err, Contains("run.speed must be in [0.1, 200] m/s"));
   r = run("run " + kCase + " --out " + out.string() + " --set run.sped=80");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("run.sped"));

@@ -272,6 +272,7 @@ set.run.speed = -1.0
 [[axis.variant]]
 name = "rk4-1ms"
 set.solver = { name = "rk4", step = 1e-3 }
+set.run.sample_rate = 1000.0
 )";
   const fs::path file =
       write_file("failing.toml", tiny_sweep(axis, "69.44444444444444", R"("250")"));
@@ -293,7 +294,8 @@ set.solver = { name = "rk4", step = 1e-3 }
       CHECK_FALSE(row[8].empty());
   }
   const auto j = nlohmann::json::parse(slurp(out / "sweep.json"));
-  CHECK_THAT(j["points"][1]["message"].get<std::string>(), Contains("run.speed must be > 0"));
+  CHECK_THAT(j["points"][1]["message"].get<std::string>(),
+             Contains("run.speed must be in [0.1, 200] m/s"));
   CHECK(j["points"][2]["exit_code"] == 3);
   CHECK_FALSE(j["points"][2]["failure"]["flag"].get<std::string>().empty());
   CHECK_THAT(j["points"][2]["message"].get<std::string>(), Contains("rk4"));

@@ -217,9 +217,9 @@ TEST_CASE("case keys: messages name file, line, key, expected form, unit and ran
       "max_order = 2.5\n",
       "k.toml");
   const auto run = f.root().table("run");
-  CHECK_THROWS_WITH(
-      run.get<double>("speed"),
-      Contains("k.toml:2: run.speed must be > 0 m/s, got -1") && Contains("forward speed"));
+  CHECK_THROWS_WITH(run.get<double>("speed"),
+                    Contains("k.toml:2: run.speed must be in [0.1, 200] m/s, got -1") &&
+                        Contains("forward speed"));
   CHECK_THROWS_WITH(
       run.get<double>("t_end"),
       Contains("k.toml:3: run.t_end must be a number > 0 in s") && Contains("got \"long\""));

@@ -111,8 +111,8 @@ TEST_CASE("run case: missing required parameters", "[io][run]") {
 
 TEST_CASE("run case: speed <= 0 and other out-of-range values", "[io][run]") {
   const auto p = write("speed.toml", base_case());
-  CHECK_THAT(error_of(p, {"run.speed=0"}), Contains("run.speed must be > 0"));
-  CHECK_THAT(error_of(p, {"run.speed=-5.0"}), Contains("run.speed must be > 0"));
+  CHECK_THAT(error_of(p, {"run.speed=0"}), Contains("run.speed must be in [0.1, 200] m/s"));
+  CHECK_THAT(error_of(p, {"run.speed=-5.0"}), Contains("run.speed must be in [0.1, 200] m/s"));
   CHECK_THAT(error_of(p, {"run.transient=0.6"}), Contains("transient"));
   CHECK_THAT(error_of(p, {"wheelset.model=7"}), Contains("wheelset.model"));
   CHECK_THAT(error_of(p, {"contact.creep=\"linear\""}), Contains("contact.creep"));
