@@ -77,7 +77,6 @@ int run(const RunOptions& o) {
   namespace rr = railflex::run;
   auto set = o.set;
   if (!o.solver.empty()) set.push_back("solver.name=" + o.solver);
-  railflex::cli::install_interrupt_handlers();
   const auto c = railflex::io::load_run_case(o.case_file, set, o.t_end);
   if (o.resolve) {
     std::cout << c.resolved_toml;
@@ -105,6 +104,8 @@ int run(const RunOptions& o) {
     throw railflex::InputError(fmt::format(
         "option --max-output: expected bytes >= 0 (0: no limit), got {}", o.max_output));
   d.max_output_bytes = o.max_output;
+  // From here on SIGINT/SIGTERM stop the run at its next step (before: their default action).
+  railflex::cli::install_interrupt_handlers();
   d.stop_requested = railflex::cli::interrupt_poll();
   const auto r = rr::run_simulation(*system, *integrator, d);
   if (r.interrupted_by != 0) {

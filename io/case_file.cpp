@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "io/case_keys.hpp"
+#include "io/input_file.hpp"
 #include "io/sha256.hpp"
 #include "model/common/errors.hpp"
 
@@ -130,6 +131,24 @@ toml::table* walk_tables(toml::table* t, const std::vector<KeyPart>& parts, std:
     if (!t) throw InputError(fmt::format("{}: '{}' is not a table", what, part.name));
   }
   return t;
+}
+
+// True when an indexed part of the key names an array that does not exist (yet): a preset
+// merged later may bring it (CaseFile::merge applies such overrides then).
+bool indexes_missing_array(const toml::table* t, const std::vector<KeyPart>& parts) {
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const toml::node* n = t ? t->get(parts[i].name) : nullptr;
+    if (!n)
+      return std::any_of(parts.begin() + static_cast<std::ptrdiff_t>(i), parts.end(),
+                         [](const KeyPart& p) { return !p.index.empty(); });
+    for (std::size_t k : parts[i].index) {
+      const auto* arr = n->as_array();
+      if (!arr || k >= arr->size()) return false;  // reported by apply_overrides
+      n = arr->get(k);
+    }
+    t = n->as_table();
+  }
+  return false;
 }
 
 // --- resolved text ----------------------------------------------------------------------------
@@ -643,8 +662,7 @@ std::string CaseFile::where_of(const std::string& full_key, const toml::node* n)
 }
 
 CaseFile CaseFile::load(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path))
-    throw InputError(fmt::format("{}: file not found", path.string()));
+  check_input_file(path, "a TOML file (a run case or a preset)", kMaxTomlBytes);
   try {
     CaseFile f;
     f.table_ = toml::parse_file(path.string());
@@ -677,6 +695,11 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
     const std::string value = a.substr(eq + 1);
     const std::string what = fmt::format("--set '{}'", a);
     const auto parts = split_key(key, what);
+    // An element of an array that a preset brings: applied when the preset is merged.
+    if (indexes_missing_array(&table_, parts)) {
+      pending_.push_back(a);
+      continue;
+    }
     toml::table* t = walk_tables(&table_, parts, parts.size() - 1, what);
     toml::table parsed;
     try {
@@ -710,6 +733,16 @@ void CaseFile::apply_overrides(const std::vector<std::string>& assignments) {
 }
 
 void CaseFile::check_all_used() const {
+  if (!pending_.empty()) {
+    const std::string& a = pending_.front();
+    const auto parts = split_key(a.substr(0, a.find('=')), a);
+    for (const auto& p : parts)
+      if (!p.index.empty())
+        throw InputError(fmt::format(
+            "--set '{}': there is no array '{}' to index (neither in the case nor in its "
+            "presets)",
+            a, p.name));
+  }
   std::vector<std::pair<std::string, const toml::node*>> leaves;
   collect_leaves(table_, "", leaves);
   std::vector<std::string> problems;
@@ -757,6 +790,10 @@ void CaseFile::merge(std::string_view into_key, CaseFile&& preset, std::string_v
   }
   toml::table* into = ensure_table(into_key).table_;
   merge_tables(*into, *from);
+  // Overrides of array elements that waited for this preset.
+  std::vector<std::string> waiting;
+  waiting.swap(pending_);
+  apply_overrides(waiting);
   if (!note.empty()) annotate(into_key, note);
   // The preset's own overrides and defaults keep their origin under the new key.
   for (auto& [k, o] : preset.origin_) {

@@ -179,6 +179,8 @@ class CaseFile {
   std::string key_prefix_;
   std::set<std::string> used_;
   std::map<std::string, Origin> origin_;  // values not from this file's text, by full key
+  // --set assignments of array elements not present yet (a preset brings the array).
+  std::vector<std::string> pending_;
   std::map<std::string, std::vector<std::string>> notes_;  // table comments, by table key
   std::vector<InputFile> inputs_;
 };

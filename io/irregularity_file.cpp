@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/input_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -87,6 +88,7 @@ model::TabulatedIrregularity parse_irregularity_csv(std::string_view text, std::
 }
 
 model::TabulatedIrregularity read_irregularity_csv(const std::filesystem::path& path) {
+  check_input_file(path, "an irregularity CSV file x,z_left,y_left,z_right,y_right", kMaxCsvBytes);
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open irregularity file", path.string()));
   std::ostringstream s;

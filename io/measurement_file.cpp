@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/input_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -36,6 +37,7 @@ std::string bare(const std::string& s) {
 MeasuredSeries read_measurement_csv(const std::filesystem::path& path,
                                     const std::vector<std::string>& channels, double t_begin,
                                     double t_end) {
+  check_input_file(path, "a measured CSV file t,<channel>,...", kMaxCsvBytes);
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the measurement file", path.string()));
   std::string line;

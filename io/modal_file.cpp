@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
+#include "io/input_file.hpp"
 #include "model/common/errors.hpp"
 
 namespace railflex::io {
@@ -258,6 +259,7 @@ mw::WheelsetModalData parse_modal_object(const json& j, const std::string& name)
 }  // namespace
 
 mw::WheelsetModalData read_modal_file(const std::filesystem::path& path) {
+  check_input_file(path, "a modal JSON file", kMaxJsonBytes);
   std::ifstream in(path);
   if (!in)
     throw InputError(

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/case_file.hpp"
+#include "io/input_file.hpp"
 #include "model/common/errors.hpp"
 #include "model/profiles/standard_profiles.hpp"
 
@@ -25,6 +26,8 @@ std::string trim(const std::string& s) {
 }
 
 std::ifstream open(const std::filesystem::path& path) {
+  check_input_file(path, "a SIMPACK .prw/.prr or two-column y z [mm] profile file",
+                   kMaxProfileBytes);
   std::ifstream in(path);
   if (!in)
     throw InputError("cannot open profile file '" + path.string() +
@@ -256,6 +259,7 @@ model::TrackGeometry load_track_geometry(const std::filesystem::path& path) {
 namespace railflex::io {
 
 DrTable read_dr_table(const std::filesystem::path& path) {
+  check_input_file(path, "a --dr-table file with two columns y [m] and dr [m]", kMaxCsvBytes);
   std::ifstream in(path);
   const std::string name = path.string();
   if (!in)

@@ -117,8 +117,16 @@ WheelsetCase read_wheelset_tables(const CaseTable& root, std::string_view defaul
   g.bore_radius = axle.get<double>("bore_radius");
   const bool symmetric = axle.get<bool>("symmetric");
   std::vector<mw::AxleSegment> segs;
-  for (const auto& t : axle.tables("segments"))
+  for (const auto& t : axle.tables("segments")) {
     segs.push_back({t.get<std::string>("name"), t.get<double>("length"), t.get<double>("radius")});
+    // Checked here, where the index is the file's (a symmetric axle is mirrored below, so the
+    // geometry's own check would count the segments of the whole axle, left to right).
+    if (!(segs.back().radius > g.bore_radius))
+      throw InputError(
+          fmt::format("{}: axle.segments[{}].radius = {} m must exceed "
+                      "axle.bore_radius = {} m",
+                      t.where("radius"), segs.size() - 1, segs.back().radius, g.bore_radius));
+  }
   if (symmetric) {  // listed from the centre outward; mirror into left → right order
     std::vector<mw::AxleSegment> full(segs.rbegin(), segs.rend());
     if (!segs.empty()) {

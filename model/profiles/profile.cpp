@@ -1,5 +1,7 @@
 #include "model/profiles/profile.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -37,6 +39,32 @@ std::pair<std::size_t, std::size_t> contact_range(const std::vector<double>& u,
   while (first > 0 && ok(first - 1)) --first;
   while (last + 1 < u.size() && ok(last)) ++last;
   return {first, last};
+}
+
+// contact_range with at least 4 points, else an InputError that says why the range ends.
+std::pair<std::size_t, std::size_t> checked_contact_range(const std::vector<double>& u,
+                                                          const std::vector<double>& f,
+                                                          std::size_t centre,
+                                                          const std::string& source,
+                                                          const char* where) {
+  const auto range = contact_range(u, f, centre);
+  const std::size_t n = range.second - range.first + 1;
+  if (n >= 4) return range;
+  const std::size_t stop = range.second + 1 < u.size() ? range.second : range.first - 1;
+  const double slope =
+      stop + 1 < u.size() ? (f[stop + 1] - f[stop]) / (u[stop + 1] - u[stop]) : 0.0;
+  throw InputError(fmt::format(
+      "{}: only {} point(s) of the profile around {} (y = {:.6g} m) form a running surface: "
+      "the segment from y = {:.6g} to {:.6g} m has a slope of {:.3g}, steeper than {:.3g} (a "
+      "spike, "
+      "a step or a vertical face next to it){}; expected a smooth contour with at least 4 points "
+      "there",
+      source, n, where, u[centre], u[stop], stop + 1 < u.size() ? u[stop + 1] : u[stop], slope,
+      kMaxProfileSlope,
+      std::string(where) == "the rail's highest point"
+          ? " or the rail is upside down (z must be the height, positive upwards, in a "
+            "two-column rail file; SIMPACK .prr: z downwards)"
+          : ""));
 }
 
 }  // namespace
@@ -92,7 +120,7 @@ WheelProfile make_wheel_profile(std::string name, const std::vector<double>& s,
                      std::to_string(u.front()) + " ... " + std::to_string(u.back()) + " m)");
   const std::size_t centre =
       static_cast<std::size_t>(std::lower_bound(u.begin(), u.end(), 0.0) - u.begin());
-  const auto [first, last] = contact_range(u, v, centre);
+  const auto [first, last] = checked_contact_range(u, v, centre, source, "the tape circle");
   std::vector<double> uu(u.begin() + static_cast<long>(first),
                          u.begin() + static_cast<long>(last) + 1);
   std::vector<double> vv(v.begin() + static_cast<long>(first),
@@ -162,7 +190,7 @@ RailProfile make_rail_profile(std::string name, const std::vector<double>& y,
                      std::to_string(kGaugeDepth * 1e3) +
                      " mm below its top on the gauge side (y < 0), so the gauge cannot be "
                      "measured; expected a head contour down the gauge face");
-  const auto [first, last] = contact_range(u, h, top);
+  const auto [first, last] = checked_contact_range(u, h, top, source, "the rail's highest point");
   RailProfile r;
   r.name = std::move(name);
   r.height = ProfileCurve(std::vector<double>(u.begin() + static_cast<long>(first),

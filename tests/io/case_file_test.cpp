@@ -60,7 +60,23 @@ TEST_CASE("case file: --set indexes array elements, bad forms are named", "[io][
                     Contains("index 3 is out of range") && Contains("has 3 elements"));
   CHECK_THROWS_WITH(f.apply_overrides({"axle.segments[2].radius=1"}),
                     Contains("index 2 is out of range"));
-  CHECK_THROWS_WITH(f.apply_overrides({"wheelset.model[0]=1"}), Contains("no array 'model'"));
+  // An array that does not exist yet may come with a preset: the override waits for it, and
+  // is reported when the reading ends without it.
+  {
+    auto g = CaseFile::parse("[wheelset]\nmodes = [1]\n", "case.toml");
+    g.apply_overrides({"wheelset.model[0]=1"});
+    CHECK_THROWS_WITH(g.check_all_used(), Contains("no array 'model'"));
+    auto h = CaseFile::parse("[wheelset]\nmodel = 4\n", "case.toml");
+    h.apply_overrides({"wheelset.fe.axle.segments[0].radius=0.2"});
+    auto preset = CaseFile::parse("[[axle.segments]]\nradius = 0.1\nlength = 1.0\n", "preset.toml");
+    h.merge("wheelset.fe", std::move(preset), "", "");
+    CHECK(h.root()
+              .table("wheelset")
+              .table("fe")
+              .table("axle")
+              .tables("segments")[0]
+              .number("radius") == 0.2);
+  }
   CHECK_THROWS_WITH(f.apply_overrides({"axle[0].x=1"}), Contains("'axle' is not an array"));
   CHECK_THROWS_WITH(f.apply_overrides({"wheelset.modes[-1]=1"}),
                     Contains("'[-1]' is not an array index"));
