@@ -11,6 +11,8 @@ endif()
 
 option(RAILFLEX_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RAILFLEX_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# libFuzzer targets in fuzz/ (clang only; the `fuzz` preset, docs/fuzzing.md).
+option(RAILFLEX_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 # Debian 12 packages (scripts/install-deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -116,4 +118,10 @@ if(RAILFLEX_BUILD_TESTS)
 endif()
 if(RAILFLEX_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(RAILFLEX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAILFLEX_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  add_subdirectory(fuzz)
 endif()

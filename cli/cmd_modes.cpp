@@ -60,10 +60,18 @@ int run_modes(const ModesOptions& o) {
   if (!o.shapes.empty()) railflex::io::check_output_file(o.shapes, "--shapes");
   auto c = railflex::io::load_wheelset_case(o.wheelset, o.set);
   if (o.fmax != 0) {
-    if (!(o.fmax > 0)) throw railflex::InputError("--fmax must be a positive frequency in Hz");
+    if (!(o.fmax > 0 && o.fmax <= 2e4))
+      throw railflex::InputError(fmt::format(
+          "--fmax {}: expected a frequency in (0, 20000] Hz (as wheelset.fe.modes.fmax_hz)",
+          o.fmax));
     c.options.fmax_hz = o.fmax;
   }
   if (!o.harmonics.empty()) c.options.harmonics = o.harmonics;
+  for (int h : c.options.harmonics)
+    if (h < 0 || h > 20)
+      throw railflex::InputError(fmt::format("--harmonics: {} is not a harmonic in 0..20", h));
+  fmt::print(stderr, "modes: solving the axisymmetric FE of '{}' for harmonics {} up to {} Hz...\n",
+             c.name, fmt::join(c.options.harmonics, ","), c.options.fmax_hz);
   const auto t0 = std::chrono::steady_clock::now();
   const mw::WheelsetModes r = mw::compute_wheelset_modes(c.geometry, c.material, c.options);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

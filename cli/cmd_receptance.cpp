@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -56,11 +58,21 @@ int run_receptance(const ReceptanceOptions& o) {
       o.at == "midspan" ? model::central_midspan_x(track) : model::central_sleeper_x(track);
   std::vector<double> f;
   for (int i = 0; i < static_cast<int>(count); ++i) f.push_back(o.f_from + i * o.f_step);
-  const auto alpha =
-      model::point_receptance(track, rail, x,
-                              o.dir == "vertical" ? model::ReceptanceDirection::vertical
-                                                  : model::ReceptanceDirection::lateral,
-                              f);
+  // In batches, with a progress line on stderr (one sparse complex solve per frequency).
+  std::vector<std::complex<double>> alpha;
+  const auto dir = o.dir == "vertical" ? model::ReceptanceDirection::vertical
+                                       : model::ReceptanceDirection::lateral;
+  const std::size_t batch = std::max<std::size_t>(1, f.size() / 20);
+  for (std::size_t i = 0; i < f.size(); i += batch) {
+    const std::vector<double> part(
+        f.begin() + static_cast<std::ptrdiff_t>(i),
+        f.begin() + static_cast<std::ptrdiff_t>(std::min(f.size(), i + batch)));
+    const auto a = model::point_receptance(track, rail, x, dir, part);
+    alpha.insert(alpha.end(), a.begin(), a.end());
+    fmt::print(stderr, "\rreceptance: {} / {} frequencies ({} DOFs)", alpha.size(), f.size(),
+               track.size());
+  }
+  fmt::print(stderr, "\n");
 
   std::ostringstream text;
   text.precision(10);

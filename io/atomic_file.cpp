@@ -31,6 +31,8 @@ const char* kind_of(fs::file_type t) {
       return "a FIFO";
     case fs::file_type::socket:
       return "a socket";
+    case fs::file_type::regular:
+      return "a regular file";
     default:
       return "not a regular file";
   }
@@ -75,7 +77,7 @@ void prepare_output_dir(const fs::path& dir, std::string_view what) {
 AtomicFile::AtomicFile(fs::path path, std::string_view what) : path_(std::move(path)), what_(what) {
   check_output_file(path_, what_);
   const fs::path dir = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
-  if (path_.has_parent_path()) prepare_output_dir(dir, "the directory of " + what_);
+  if (path_.has_parent_path()) prepare_output_dir(dir, fmt::format("the directory of {}", what_));
   std::string tmpl = (dir / ("." + path_.filename().string() + ".XXXXXX.tmp")).string();
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');

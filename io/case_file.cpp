@@ -766,9 +766,10 @@ void CaseFile::check_all_used() const {
 namespace {
 void merge_tables(toml::table& into, toml::table& from) {
   for (auto& [k, v] : from) {
-    toml::node* mine = into.get(k.str());
+    const std::string key(k.str());  // a named copy: clang 14 cannot capture a binding
+    toml::node* mine = into.get(key);
     if (!mine) {
-      v.visit([&](auto&& x) { into.insert_or_assign(k.str(), std::move(x)); });
+      v.visit([&](auto&& x) { into.insert_or_assign(key, std::move(x)); });
     } else if (mine->is_table() && v.is_table()) {
       merge_tables(*mine->as_table(), *v.as_table());
     }  // else the case's own value wins

@@ -326,8 +326,9 @@ void track_keys(Table& t) {
 
   t.table("track.sleeper", required("with an FE description"), "the sleepers (rigid bodies)");
   t.number("track.sleeper.spacing", "m", required(), gt(0), "sleeper spacing (bay length)");
-  t.integer("track.sleeper.count", required(), ge(2),
-            "number of sleepers; the rail overhangs one bay beyond the end sleepers");
+  t.integer("track.sleeper.count", required(), closed(2, 10000),
+            "number of sleepers (at most 10 000: the FE track's size and the work of a run or "
+            "a receptance grow with it); the rail overhangs one bay beyond the end sleepers");
   t.number("track.sleeper.mass", "kg", required(), gt(0), "mass of a whole sleeper");
   t.number("track.sleeper.roll_inertia", "kg m^2", required(), gt(0),
            "sleeper roll inertia about the track axis");
@@ -479,7 +480,7 @@ void wheelset_keys(Table& t) {
          "wheelset FE file (cases/wheelsets/*.toml) merged into [wheelset.fe]");
   t.number("wheelset.damping_ratio", "1", optional("each mode's own damping ratio"),
            closed_open(0, 1), "modal damping ratio of every mode");
-  t.number("wheelset.fmax", "Hz", def(sc.wheelset.max_frequency_hz), ge(0),
+  t.number("wheelset.fmax", "Hz", def(sc.wheelset.max_frequency_hz), closed(0, 2e4),
            "mode cut-off: the run keeps the modes up to this frequency and the built-in FE "
            "solves up to it; 0 = no cut-off (a modal file's modes all, the FE's up to "
            "wheelset.fe.modes.fmax_hz)");
@@ -580,16 +581,16 @@ void wheelset_keys(Table& t) {
            "hub centre from the rim centre, + outward");
 
   t.table("wheelset.fe.mesh", optional("defaults"), "mesh of 9-node elements");
-  t.number("wheelset.fe.mesh.element_size", "m", def(mesh.element_size), gt(0),
-           "target edge length");
-  t.integer("wheelset.fe.mesh.min_web_layers", def(mesh.min_web_layers), ge(1),
+  t.number("wheelset.fe.mesh.element_size", "m", def(mesh.element_size), closed(0.002, 0.2),
+           "target edge length (at least 2 mm: the equations grow as 1/size^2)");
+  t.integer("wheelset.fe.mesh.min_web_layers", def(mesh.min_web_layers), closed(1, 20),
             "elements through the web thickness");
-  t.integer("wheelset.fe.mesh.refine", def(mesh.refine), ge(1),
+  t.integer("wheelset.fe.mesh.refine", def(mesh.refine), closed(1, 8),
             "multiplies every division count, for nested meshes");
   t.table("wheelset.fe.modes", optional("defaults"), "modal solve");
   t.number("wheelset.fe.modes.damping_ratio", "1", def(modes.damping_ratio), closed_open(0, 1),
            "damping ratio given to every mode; wheelset.damping_ratio overrides it");
-  t.number("wheelset.fe.modes.fmax_hz", "Hz", def(modes.fmax_hz), gt(0),
+  t.number("wheelset.fe.modes.fmax_hz", "Hz", def(modes.fmax_hz), open_closed(0, 2e4),
            "upper frequency of the modal solve; wheelset.fmax > 0 overrides it");
   t.array("wheelset.fe.modes.harmonics", KeyKind::kIntegerArray, "1",
           optional(fmt::format("[{}]", fmt::join(modes.harmonics, ", "))), closed(0, 20),

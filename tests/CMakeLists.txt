@@ -41,7 +41,9 @@ foreach(dir IN LISTS test_dirs)
     RAILFLEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RAILFLEX_CLI="$<TARGET_FILE:railflex>")
   add_dependencies(${exe} railflex)
-  catch_discover_tests(${exe} TEST_PREFIX "${rel}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Every test has a time limit (a hung test fails instead of stalling CI).
+  catch_discover_tests(${exe} TEST_PREFIX "${rel}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES TIMEOUT 600)
   # Register the [slow] tests only where a source has them (re-checked whenever a test
   # source changes, since the test sources are configure dependencies).
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${srcs})
@@ -59,6 +61,6 @@ foreach(dir IN LISTS test_dirs)
   endforeach()
   if(has_slow)
     catch_discover_tests(${exe} TEST_SPEC "[slow]" TEST_PREFIX "slow ${rel}: "
-      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS slow)
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS slow TIMEOUT 7200)
   endif()
 endforeach()
