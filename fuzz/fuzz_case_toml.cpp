@@ -1,7 +1,8 @@
 // libFuzzer target: the case/preset TOML loader with --set. Input: TOML text, optionally
 // followed by a line "#--set" and one key=value override per line. The text is parsed, the
 // overrides applied, the vehicle, track, wheelset FE and irregularity tables read through the
-// key table (io/case_keys.cpp), the unknown keys checked and the resolved text written.
+// key table (io/case_keys.cpp), the unknown keys checked and the resolved text written
+// (irregularities with a tabulate_step are not read: their table costs seconds).
 #include <sstream>
 #include <vector>
 
@@ -32,7 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (root.has("wheelset") && root.table("wheelset").has("fe"))
       fuzz::expect_clean(
           [&] { io::read_wheelset_tables(root.table("wheelset").table("fe"), "fuzz"); });
-    fuzz::expect_clean([&] { io::read_case_irregularities(root, "/nonexistent"); });
+    // A tabulated PSD irregularity is real work (seconds for a paper case): not per execution.
+    if (text.find("tabulate_step") == std::string::npos)
+      fuzz::expect_clean([&] { io::read_case_irregularities(root, "/nonexistent"); });
     fuzz::expect_clean([&] { file.check_all_used(); });
     (void)file.resolved_text(
         "fuzz", {"vehicle", "track", "contact", "wheelset", "irregularity", "run", "solver"});

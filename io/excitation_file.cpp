@@ -98,6 +98,15 @@ std::unique_ptr<model::Irregularity> psd(const CaseTable& t) {
                     t.where(), t.full_key(missing)));
   }
   if (!(*xe > *xb)) bad(t, "x_end", "must be larger than x_begin");
+  // Bounds on the table (memory: 5 numbers a node) and the work to fill it (every node sums
+  // n_waves waves per component): 2e7 nodes, 1e11 wave evaluations.
+  const double nodes = (*xe - *xb) / step + 1.0;
+  if (nodes > 2e7 || nodes * p.n_waves > 1e11)
+    bad(t, "tabulate_step",
+        fmt::format("gives {:.3g} table nodes over [{}, {}] m ({:.3g} wave evaluations with "
+                    "n_waves = {}), above the limits of 2e7 nodes and 1e11 evaluations: use a "
+                    "longer step or a shorter range",
+                    nodes, *xb, *xe, nodes * p.n_waves, p.n_waves));
   return std::make_unique<model::TabulatedIrregularity>(irr->tabulate(*xb, *xe, step));
 }
 

@@ -14,6 +14,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   # tests
   catch2
+  # fuzzing (libFuzzer with clang 14: the fuzz preset, docs/fuzzing.md)
+  clang-14 libfuzzer-14-dev
   # MPI sweeps (optional in CMake; built and tested when present: docs/sweep.md)
   libopenmpi-dev openmpi-bin
   # plots (Debian's python, not the one on PATH)
