@@ -9,6 +9,7 @@
 // versions), DIR/fit_timeseries.csv (measured and fitted channels) and DIR/case.resolved.toml
 // at the estimate, each atomically.
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <chrono>
 #include <cmath>
@@ -114,6 +115,9 @@ double rms(const std::vector<double>& v) {
 
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  // Ceres' own log lines (glog warnings, e.g. from the covariance) are not for the user: the
+  // fit's outcome is reported below and in fit.json.
+  FLAGS_minloglevel = google::GLOG_ERROR;
   if (o.channels.empty()) throw InputError("railflex identify: give at least one --channel");
   if (o.params.empty()) throw InputError("railflex identify: give at least one --param");
   if (!(o.rtol > 0.0)) throw InputError("--rtol must be > 0");

@@ -87,7 +87,15 @@ int run(const RunOptions& o) {
     return 0;
   }
   railflex::io::check_output_dir(o.out, "--out");
-  auto system = rr::for_integrator(rr::make_system(c), c.solver.name);
+  std::unique_ptr<railflex::model::DaeSystem> system;
+  try {
+    system = rr::for_integrator(rr::make_system(c), c.solver.name);
+  } catch (const railflex::ModelError& e) {
+    // Name the case: the model's own message knows no file.
+    throw railflex::ModelError(fmt::format(
+        "{}: the model of the case cannot be built or brought to its static equilibrium: {}",
+        o.case_file, e.what()));
+  }
   auto integrator =
       railflex::solvers::make_integrator(c.solver.name, rr::integrator_options(c.solver, *system));
   rr::DriverOptions d;

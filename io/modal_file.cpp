@@ -134,7 +134,8 @@ mw::WheelsetModalData parse_modal_json(std::string_view text, const std::string&
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e999): found by fuzzing.
     throw InputError(fmt::format("{}: not valid JSON ({})", name, e.what()));
   }
   if (!j.is_object())

@@ -389,6 +389,13 @@ void check_geometry(const RunCase& c, const CaseTable& run) {
         "{}: run.x_start = {:.3f} m puts the rear wheelset at x = {:.3f} m, before the usable "
         "track (starts at {:.3f} m); use run.x_start >= {:.3f}",
         run.where("x_start"), x_start, rear, zone, zone + half));
+  if (!moving && x_start + half > L - zone)
+    throw InputError(fmt::format(
+        "{}: run.x_start = {:.3f} m puts the leading wheelset at x = {:.3f} m, beyond the usable "
+        "track (ends at {:.3f} m); use run.x_start <= {:.3f} minus the run's travel (speed x "
+        "t_end = {:.3f} m)",
+        run.where("x_start"), x_start, x_start + half, L - zone, L - zone - half,
+        speed * c.run.t_end));
   const double front_end = x_start + half + speed * c.run.t_end;
   if (!moving && front_end > L - zone)
     throw InputError(fmt::format(

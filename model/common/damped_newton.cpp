@@ -26,7 +26,11 @@ DampedNewtonResult damped_newton(NewtonProblem& p, Eigen::VectorXd& x,
       lu.analyzePattern(jac), analysed = true, analysed_revision = p.structure_revision();
     lu.factorize(jac);
     if (lu.info() != Eigen::Success)
-      throw ModelError("damped Newton: singular Newton matrix (" + lu.lastErrorMessage() + ")");
+      throw ModelError(
+          "damped Newton: the Newton matrix is singular: an unknown that no equation depends on "
+          "(a zero column) or a dependent set of equations; a stiffness, support or mass of 0 "
+          "leaves a body free (sparse LU: " +
+          lu.lastErrorMessage() + ")");
     const Eigen::VectorXd dx = lu.solve(-r);
     double lam = 1.0;
     bool ok = false;

@@ -283,3 +283,25 @@ TEST_CASE("outputs: compare writes its rows as they finish and resumes from them
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, !Contains("resumed"));
 }
+
+TEST_CASE("outputs: the same case run twice gives byte-identical outputs", "[cli][outputs]") {
+  // Reproducibility through the CLI (the resolved case's rerun: run_test.cpp, "the resolved case
+  // alone reruns bit-identically"): the same case and build give the same time series byte for
+  // byte, and the same summary apart from the wall-clock figures.
+  const auto d = fresh_dir("twice");
+  const std::string args = "run " + kExample + " --quiet --t-end 0.01 --set run.transient=0";
+  REQUIRE(run_cli(args + " --out " + (d / "a").string()).code == 0);
+  REQUIRE(run_cli(args + " --out " + (d / "b").string()).code == 0);
+  CHECK(slurp(d / "a" / "timeseries.csv") == slurp(d / "b" / "timeseries.csv"));
+  CHECK(slurp(d / "a" / "case.resolved.toml") == slurp(d / "b" / "case.resolved.toml"));
+  auto strip = [](nlohmann::json j) {
+    j.erase("wall_time_s");
+    for (const char* k : {"wall_s", "cpu_s", "residual_s", "jacobian_s", "setup_s", "solve_s"})
+      j["solver"]["statistics"].erase(k);
+    return j;
+  };
+  const auto a = nlohmann::json::parse(slurp(d / "a" / "summary.json"));
+  const auto b = nlohmann::json::parse(slurp(d / "b" / "summary.json"));
+  CHECK(strip(a) == strip(b));
+  CHECK(a["status"] == "ok");
+}

@@ -135,4 +135,26 @@ TEST_CASE("modal file: missing or malformed shapes name the mode and key", "[io]
     j["modes"][0]["frequency_hz"] = 0.0;
     CHECK_THROWS_AS(parse_modal_json(j.dump(), "m.json"), InputError);
   }
+  SECTION("a misspelt key, as TOML keys are checked") {
+    j["modes"][0]["damping_ration"] = j["modes"][0]["damping_ratio"];
+    j["modes"][0].erase("damping_ratio");
+    CHECK_THROWS_WITH(parse_modal_json(j.dump(), "m.json"),
+                      Contains("m.json: modes[0]: unknown key 'damping_ration'") &&
+                          Contains("did you mean 'damping_ratio'"));
+    j = nlohmann::json::parse(railflex::io::modal_data_to_json(sample()));
+    j["wheelset"]["mass"] = 1.0;
+    CHECK_THROWS_WITH(parse_modal_json(j.dump(), "m.json"), Contains("unknown key 'mass'"));
+  }
+  SECTION("a value of the wrong JSON type names the file") {
+    j["modes"][0]["kind"] = 5;
+    CHECK_THROWS_WITH(parse_modal_json(j.dump(), "m.json"),
+                      Contains("m.json: a value has the wrong type"));
+  }
+}
+
+TEST_CASE("modal file: a number beyond a double is invalid JSON, not a crash (found by fuzzing)",
+          "[io][modal][input][fuzz]") {
+  // fuzz_modal_json: nlohmann's out_of_range (number overflow) escaped the reader.
+  CHECK_THROWS_WITH(parse_modal_json(R"({"modes": [-7.034889178724e470]})", "f.json"),
+                    Contains("f.json: not valid JSON") && Contains("number overflow"));
 }
