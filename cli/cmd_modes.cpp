@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
@@ -11,6 +10,7 @@
 #include "io/modal_file.hpp"
 #include "io/wheelset_file.hpp"
 #include "model/common/errors.hpp"
+#include "run/analyses.hpp"
 
 namespace {
 
@@ -58,23 +58,11 @@ int run_modes(const ModesOptions& o) {
     throw railflex::InputError("--out - and --shapes -: only one of them can be standard output");
   railflex::io::check_output_file(o.out, "--out");
   if (!o.shapes.empty()) railflex::io::check_output_file(o.shapes, "--shapes");
-  auto c = railflex::io::load_wheelset_case(o.wheelset, o.set);
-  if (o.fmax != 0) {
-    if (!(o.fmax > 0 && o.fmax <= 2e4))
-      throw railflex::InputError(fmt::format(
-          "--fmax {}: expected a frequency in (0, 20000] Hz (as wheelset.fe.modes.fmax_hz)",
-          o.fmax));
-    c.options.fmax_hz = o.fmax;
-  }
-  if (!o.harmonics.empty()) c.options.harmonics = o.harmonics;
-  for (int h : c.options.harmonics)
-    if (h < 0 || h > 20)
-      throw railflex::InputError(fmt::format("--harmonics: {} is not a harmonic in 0..20", h));
-  fmt::print(stderr, "modes: solving the axisymmetric FE of '{}' for harmonics {} up to {} Hz...\n",
-             c.name, fmt::join(c.options.harmonics, ","), c.options.fmax_hz);
-  const auto t0 = std::chrono::steady_clock::now();
-  const mw::WheelsetModes r = mw::compute_wheelset_modes(c.geometry, c.material, c.options);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto run =
+      railflex::run::wheelset_modes(o.wheelset, o.set, o.fmax, o.harmonics, &std::cerr);
+  const auto& c = run.wheelset;
+  const mw::WheelsetModes& r = run.modes;
+  const double secs = run.seconds;
   auto data = r.data;
   data.source = fmt::format("railflex modes --wheelset {} (axisymmetric-harmonic FE)", o.wheelset);
 

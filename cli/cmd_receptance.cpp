@@ -16,7 +16,7 @@
 #include "io/csv.hpp"
 #include "io/track_file.hpp"
 #include "model/common/errors.hpp"
-#include "model/track/receptance.hpp"
+#include "run/analyses.hpp"
 
 namespace {
 
@@ -33,46 +33,13 @@ struct ReceptanceOptions {
 };
 
 int run_receptance(const ReceptanceOptions& o) {
-  if (o.at != "midspan" && o.at != "sleeper")
-    throw InputError(fmt::format("--at '{}': expected midspan or sleeper", o.at));
-  if (o.dir != "vertical" && o.dir != "lateral")
-    throw InputError(fmt::format("--dir '{}': expected vertical or lateral", o.dir));
-  if (o.rail != "left" && o.rail != "right")
-    throw InputError(fmt::format("--rail '{}': expected left or right", o.rail));
-  if (!(o.f_from > 0.0))
-    throw InputError(fmt::format("--f-from {}: expected a frequency > 0 Hz", o.f_from));
-  if (!(o.f_to >= o.f_from))
-    throw InputError(
-        fmt::format("--f-to {}: expected a frequency >= --f-from ({} Hz)", o.f_to, o.f_from));
-  if (!(o.f_step > 0.0))
-    throw InputError(fmt::format("--f-step {}: expected a step > 0 Hz", o.f_step));
-  const double count = std::floor((o.f_to - o.f_from) / o.f_step + 1e-9) + 1.0;
-  if (count > 1e6)
-    throw InputError(fmt::format("--f-step {}: more than 1e6 frequencies", o.f_step));
-
   if (!o.out.empty()) io::check_output_file(o.out, "--out");
-  const model::TrackParams params = io::read_track_file(o.track, o.set);
-  const model::TrackModel track(params);
-  const model::Rail rail = o.rail == "left" ? model::Rail::left : model::Rail::right;
-  const double x =
-      o.at == "midspan" ? model::central_midspan_x(track) : model::central_sleeper_x(track);
-  std::vector<double> f;
-  for (int i = 0; i < static_cast<int>(count); ++i) f.push_back(o.f_from + i * o.f_step);
-  // In batches, with a progress line on stderr (one sparse complex solve per frequency).
-  std::vector<std::complex<double>> alpha;
-  const auto dir = o.dir == "vertical" ? model::ReceptanceDirection::vertical
-                                       : model::ReceptanceDirection::lateral;
-  const std::size_t batch = std::max<std::size_t>(1, f.size() / 20);
-  for (std::size_t i = 0; i < f.size(); i += batch) {
-    const std::vector<double> part(
-        f.begin() + static_cast<std::ptrdiff_t>(i),
-        f.begin() + static_cast<std::ptrdiff_t>(std::min(f.size(), i + batch)));
-    const auto a = model::point_receptance(track, rail, x, dir, part);
-    alpha.insert(alpha.end(), a.begin(), a.end());
-    fmt::print(stderr, "\rreceptance: {} / {} frequencies ({} DOFs)", alpha.size(), f.size(),
-               track.size());
-  }
-  fmt::print(stderr, "\n");
+  const auto r = run::track_receptance(
+      {o.track, o.set, o.at, o.dir, o.rail, o.f_from, o.f_to, o.f_step, &std::cerr});
+  const auto& f = r.f;
+  const auto& alpha = r.alpha;
+  const auto& params = r.params;
+  const double x = r.x;
 
   std::ostringstream text;
   text.precision(10);
@@ -88,7 +55,7 @@ int run_receptance(const ReceptanceOptions& o) {
     fmt::print(stderr,
                "railflex receptance: wrote {} ({} frequencies; track {}, {} rail, {}, x = {} m, {} "
                "DOFs)\n",
-               o.out, f.size(), params.name, o.rail, o.dir, x, track.size());
+               o.out, f.size(), params.name, o.rail, o.dir, x, r.dofs);
   }
   return 0;
 }

@@ -264,6 +264,7 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
       row[0] = t;
       std::copy(channels.begin(), channels.end(), row.begin() + 1);
       io::write_csv_row(out, row);
+      if (o.on_sample) o.on_sample(t, channels);
       ++rep.samples;
       rep.t_reached = t;
       if (t >= t_stat) {

@@ -60,6 +60,8 @@ struct DriverOptions {
   // Polled at every step: a non-zero value (the signal number) stops the run at that step,
   // which is then reported as interrupted (failure.json "status": "interrupted").
   std::function<int()> stop_requested;
+  // Called with every output sample (t and the channel values, as written to the CSV).
+  std::function<void(double t, std::span<const double> channels)> on_sample;
   // Refuse a run whose estimated timeseries.csv is larger (bytes; 0: no limit).
   double max_output_bytes = 4e9;
 };
