@@ -227,12 +227,21 @@ int run(const Options& o) {
     for (int k = 0; k < 8; ++k) spec.steps.push_back((t_end - t0) / (100.0 * std::pow(2.0, k)));
   }
   const auto colon = reference.find(':');
-  if (colon == std::string::npos || !solvers::is_integrator_name(reference.substr(0, colon)) ||
-      positive_list(reference.substr(colon + 1), "--reference").size() != 1)
+  const bool solver_reference =
+      colon != std::string::npos && solvers::is_integrator_name(reference.substr(0, colon));
+  const bool stored_reference = !solver_reference && std::filesystem::exists(reference);
+  if (!solver_reference && !stored_reference)
     throw InputError(fmt::format(
-        "option --reference: expected SOLVER:TOL such as ida:1e-10, got '{}'", reference));
-  spec.reference_solver = reference.substr(0, colon);
-  spec.reference_tol = positive_list(reference.substr(colon + 1), "--reference").at(0);
+        "option --reference: expected SOLVER:TOL such as ida:1e-10, or a reference.json (or its "
+        "directory) written by railflex reference, got '{}'",
+        reference));
+  if (solver_reference) {
+    if (positive_list(reference.substr(colon + 1), "--reference").size() != 1)
+      throw InputError(fmt::format(
+          "option --reference: expected SOLVER:TOL such as ida:1e-10, got '{}'", reference));
+    spec.reference_solver = reference.substr(0, colon);
+    spec.reference_tol = positive_list(reference.substr(colon + 1), "--reference").at(0);
+  }
   spec.base_options.rho_inf = o.rho_inf;
   if (!(o.max_cpu >= 0.0) || !std::isfinite(o.max_cpu))
     throw InputError(fmt::format("option --max-cpu: expected seconds >= 0, got {}", o.max_cpu));
@@ -247,17 +256,28 @@ int run(const Options& o) {
   spec.progress = &std::cerr;
 
   try {
-    const auto ref = study::compute_reference(spec);
-    fmt::print("reference: {} at {:g}, channel '{}', {} outputs on ({:g}, {:g}] s ({})\n",
-               spec.reference_solver, spec.reference_tol, spec.channel, spec.output_times.size(),
-               t_first, spec.t_end,
-               ref.from_cache ? fmt::format("cached {}", ref.file.string())
-                              : fmt::format("computed in {:.3f} s", ref.cpu_s));
-    fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11} {:>11}\n", "solver",
-               "setting", "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms", "error_max",
-               "err_rms_dyn");
+    const auto ref = stored_reference ? study::load_stored_reference(spec, reference, t_first)
+                                      : study::compute_reference(spec);
+    if (stored_reference)
+      fmt::print(
+          "reference: {}, channel '{}', {} outputs on ({:g}, {:g}] s, its error bar {:.3e} RMS, "
+          "{:.3e} max [channel unit]\n",
+          ref.file.string(), spec.channel, spec.output_times.size(), t_first, spec.t_end,
+          ref.error_rms, ref.error_max);
+    else
+      fmt::print(
+          "reference: {} at {:g}, channel '{}', {} outputs on ({:g}, {:g}] s ({}; no error bar: "
+          "railflex reference gives one)\n",
+          spec.reference_solver, spec.reference_tol, spec.channel, spec.output_times.size(),
+          t_first, spec.t_end,
+          ref.from_cache ? fmt::format("cached {}", ref.file.string())
+                         : fmt::format("computed in {:.3f} s", ref.cpu_s));
+    fmt::print("{:<12} {:>10} {:<9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>11} {:>11} {:>11}\n",
+               "solver", "setting", "status", "cpu_s", "steps", "rhs_evals", "jac", "error_rms",
+               "err_rms_dyn", "err_rms_abs", "error_max");
     std::fflush(stdout);
-    study::CompareCsv csv(out / "compare.csv", study::reference_key(spec), !o.no_resume);
+    study::CompareCsv csv(out / "compare.csv", study::reference_key(spec), !o.no_resume,
+                          ref.error_rms);
     if (!csv.resumed().empty())
       fmt::print("resuming: {} settings from {}\n", csv.resumed().size(),
                  (out / "compare.csv").string());
@@ -266,14 +286,16 @@ int run(const Options& o) {
           if (!resumed) csv.append(r);
           fmt::print(
               "{:<12} {:>10.3g} {:<9} {:>9.4f} {:>9} {:>10} {:>8} {:>11.3e} {:>11.3e} "
-              "{:>11.3e}{}\n",
+              "{:>11.3e} {:>11.3e}{}{}\n",
               r.solver, r.setting, r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals,
-              r.error_rms, r.error_max, r.error_rms_dynamic, resumed ? "  (resumed)" : "");
+              r.error_rms, r.error_rms_dynamic, r.error_rms_abs, r.error_max,
+              r.below_reference_error ? "  (within the reference's error bar)" : "",
+              resumed ? "  (resumed)" : "");
           if (r.status != "ok" && !resumed)
             fmt::print("    {}: {}\n", r.status, r.message.substr(0, 300));
           std::fflush(stdout);
         });
-    study::write_compare_csv(out / "compare.csv", rows);  // in the order of the settings
+    study::write_compare_csv(out / "compare.csv", rows, ref.error_rms);  // the settings' order
   } catch (const study::StopRequested& e) {
     std::fflush(stdout);
     throw railflex::cli::Interrupted(
@@ -301,7 +323,8 @@ const bool registered = railflex::cli::register_command(
           ->capture_default_str();
       app.add_option("--steps", o->steps, "settings of fixed-step solvers [s]");
       app.add_option("--reference", o->reference,
-                     "reference SOLVER:TOL (default ida:1e-12; case files ida:1e-10)");
+                     "reference SOLVER:TOL (default ida:1e-12; case files ida:1e-10), or a "
+                     "reference.json of railflex reference (or its directory)");
       app.add_option("--channel", o->channel, "output channel compared");
       app.add_option("--t-end", o->t_end,
                      "simulated time [s] (default: the problem's; case files: run.t_end)");

@@ -2,10 +2,11 @@
 """Work-precision diagram from a `railflex compare` compare.csv.
 
 Usage: /usr/bin/python3 scripts/plot_compare.py DIR/compare.csv [out.png] [--title TEXT]
-           [--error error_rms|error_rms_dynamic] [--targets 1e-2,1e-4]
+           [--error error_rms|error_rms_dynamic|error_rms_abs] [--targets 1e-2,1e-4]
 
 Log-log error (default error_rms, the relative RMS error of the channel) against
-cpu_s, one line per solver, each point labelled with its setting; unstable/failed
+cpu_s, one line per solver, each point labelled with its setting (a setting within a
+stored reference's error bar, below_reference_error = 1, drawn hollow); unstable/failed
 settings are listed in the legend (they have no error). --targets draws those error
 levels and prints, for each, the cheapest measured run of every solver that reaches it
 (a markdown table on stdout).
@@ -51,13 +52,18 @@ def main(argv):
             label += " (%d %s)" % (len(bad), "/".join(sorted({r["status"] for r in bad})))
         line, = ax.loglog(x, y, marker=markers[i % len(markers)], label=label)
         for r, xi, yi in zip(ok, x, y):
+            if r.get("below_reference_error") == "1":  # within the reference's error bar
+                ax.plot([xi], [yi], marker=markers[i % len(markers)], ms=9, mfc="white",
+                        mec=line.get_color())
+        for r, xi, yi in zip(ok, x, y):
             ax.annotate(r["setting"], (xi, yi), fontsize=6, color=line.get_color(),
                         xytext=(3, 3), textcoords="offset points")
     for tgt in targets:
         ax.axhline(tgt, color="0.5", lw=0.8, ls="--")
     ax.set_xlabel("CPU time [s]")
-    ax.set_ylabel("relative RMS error of the channel" if column == "error_rms" else
-                  "RMS error / RMS of the channel's dynamic part")
+    ax.set_ylabel({"error_rms": "RMS error / RMS of the channel (static part included)",
+                   "error_rms_abs": "RMS error [channel unit]"}.get(
+                       column, "RMS error / RMS of the channel's dynamic part"))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(title or "work-precision: " + src)

@@ -18,6 +18,7 @@
 #include "io/sha256.hpp"
 #include "model/common/errors.hpp"
 #include "solvers/integrator_factory.hpp"
+#include "study/reference_case.hpp"
 
 namespace railflex::study {
 
@@ -146,7 +147,10 @@ std::string reference_key(const CompareSpec& spec) {
   key << "railflex " << version << "|case sha256 " << io::sha256_hex(spec.case_text) << '|'
       << spec.channel << '|' << spec.t_end << '|' << spec.output_times.size();
   for (double t : spec.output_times) key << ',' << t;
-  key << '|' << spec.reference_solver << '|' << spec.reference_tol << '|' << spec.atol_ratio;
+  if (!spec.reference_file_sha256.empty())
+    key << "|stored reference " << spec.reference_file_sha256;
+  else
+    key << '|' << spec.reference_solver << '|' << spec.reference_tol << '|' << spec.atol_ratio;
   key << "|atol";
   for (double a : spec.atol_scale) key << ',' << a;
   return io::sha256_hex(key.str());
@@ -206,7 +210,7 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   CompareRow row;
   row.solver = solver;
   row.setting = setting;
-  row.error_rms = row.error_max = row.error_rms_dynamic = kNaN;
+  row.error_rms = row.error_max = row.error_rms_dynamic = row.error_rms_abs = kNaN;
   IntegratorOptions o = spec.base_options;
   o.rtol = setting;
   o.atol = spec.atol_ratio * setting;
@@ -250,6 +254,8 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
     row.error_rms = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
     row.error_max = mx;
     row.error_rms_dynamic = var > 0 ? std::sqrt(num / var) : kNaN;
+    row.error_rms_abs = std::sqrt(num / static_cast<double>(ref.values.size()));
+    row.below_reference_error = std::isfinite(ref.error_rms) && row.error_rms_abs <= ref.error_rms;
   } catch (const IntegrationError& e) {
     row.status = e.flag() == solvers::kUnstableFlag ? "unstable" : "failed";
     row.steps = e.stats().steps;
@@ -270,6 +276,50 @@ CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::str
   return row;
 }
 
+Reference load_stored_reference(CompareSpec& spec, const std::filesystem::path& file,
+                                double t_from) {
+  const auto json_file =
+      std::filesystem::is_directory(file) ? file / "reference.json" : std::filesystem::path(file);
+  const StoredReference stored = read_reference(json_file);
+  std::size_t c = 0;
+  while (c < stored.samples.channels.size() &&
+         strip_unit(stored.samples.channels[c]) != strip_unit(spec.channel))
+    ++c;
+  if (c == stored.samples.channels.size())
+    throw InputError(fmt::format("option --reference: {} has no channel '{}': it holds {}",
+                                 json_file.string(), spec.channel,
+                                 fmt::join(stored.samples.channels, ", ")));
+  Reference ref;
+  ref.file = json_file;
+  spec.output_times.clear();
+  // Sample times within (t_from, t_end], to the reference's round-off of the time grid.
+  const double eps = 1e-9 * std::max(1.0, std::abs(spec.t_end));
+  for (std::size_t k = 0; k < stored.samples.t.size(); ++k) {
+    const double t = stored.samples.t[k];
+    if (t <= t_from + eps || t > spec.t_end + eps) continue;
+    spec.output_times.push_back(std::min(t, spec.t_end));
+    ref.values.push_back(stored.samples.values[c][k]);
+  }
+  if (ref.values.size() < 2)
+    throw InputError(fmt::format(
+        "option --reference: {} has fewer than 2 samples in ({:g}, {:g}] s (its samples span "
+        "{:g} .. {:g} s): compare a run of the case the reference was made for",
+        json_file.string(), t_from, spec.t_end,
+        stored.samples.t.empty() ? 0.0 : stored.samples.t.front(),
+        stored.samples.t.empty() ? 0.0 : stored.samples.t.back()));
+  ref.t = spec.output_times;
+  ref.error_rms = std::isfinite(stored.errors[c].total_rms) ? stored.errors[c].total_rms : kNaN;
+  ref.error_max = std::isfinite(stored.errors[c].total_max) ? stored.errors[c].total_max : kNaN;
+  // The key covers both files: the error bars (reference.json) and the samples (reference.csv).
+  std::string text;
+  for (const auto& f : {json_file, json_file.parent_path() / "reference.csv"}) {
+    std::ifstream in(f, std::ios::binary);
+    text.append((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  spec.reference_file_sha256 = io::sha256_hex(text);
+  return ref;
+}
+
 std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& ref,
                                     const std::function<void(const CompareRow&)>& progress) {
   return run_compare_resumable(spec, ref, {}, [&](const CompareRow& r, bool) {
@@ -280,20 +330,22 @@ std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& re
 const std::string& compare_csv_header() {
   static const std::string h =
       "solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,"
-      "error_rms_dynamic\n";
+      "error_rms_dynamic,error_rms_abs,reference_error_rms,below_reference_error\n";
   return h;
 }
 
-std::string compare_csv_row(const CompareRow& r) {
+std::string compare_csv_row(const CompareRow& r, double reference_error_rms) {
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6e}", v) : std::string(); };
-  return fmt::format("{},{:g},{},{:.6f},{},{},{},{},{},{}\n", r.solver, r.setting, r.status,
-                     r.cpu_s, r.steps, r.rhs_evals, r.jac_evals, num(r.error_rms), num(r.error_max),
-                     num(r.error_rms_dynamic));
+  return fmt::format("{},{:g},{},{:.6f},{},{},{},{},{},{},{},{},{}\n", r.solver, r.setting,
+                     r.status, r.cpu_s, r.steps, r.rhs_evals, r.jac_evals, num(r.error_rms),
+                     num(r.error_max), num(r.error_rms_dynamic), num(r.error_rms_abs),
+                     num(reference_error_rms), r.below_reference_error ? 1 : 0);
 }
 
-void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows) {
+void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows,
+                       double reference_error_rms) {
   std::string s = compare_csv_header();
-  for (const auto& r : rows) s += compare_csv_row(r);
+  for (const auto& r : rows) s += compare_csv_row(r, reference_error_rms);
   io::write_file_atomically(path, s, "compare.csv");
 }
 
@@ -319,7 +371,7 @@ std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path) {
     for (std::string item; std::getline(line, item, ',');) f.push_back(item);
     if (text[nl - 1] == ',') f.emplace_back();
     at = nl + 1;
-    if (f.size() != 10) continue;
+    if (f.size() != 13) continue;
     try {
       CompareRow r;
       r.solver = f[0];
@@ -332,6 +384,8 @@ std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path) {
       r.error_rms = number(f[7]);
       r.error_max = number(f[8]);
       r.error_rms_dynamic = number(f[9]);
+      r.error_rms_abs = number(f[10]);
+      r.below_reference_error = f[12] == "1";
       r.message = "(from an earlier comparison in the same directory)";
       rows.push_back(r);
     } catch (const std::exception&) {
@@ -341,21 +395,22 @@ std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path) {
   return rows;
 }
 
-CompareCsv::CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume)
-    : path_(path) {
+CompareCsv::CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume,
+                       double reference_error_rms)
+    : path_(path), reference_error_rms_(reference_error_rms) {
   const auto key_file = path.parent_path() / "compare.key";
   std::string old_key;
   if (std::ifstream k(key_file); k) std::getline(k, old_key);
   if (resume && old_key == key) resumed_ = read_compare_csv(path);
   io::write_file_atomically(key_file, key + "\n", "compare.key");
   // Start the file again with the resumed rows only (a torn line dropped).
-  write_compare_csv(path, resumed_);
+  write_compare_csv(path, resumed_, reference_error_rms_);
 }
 
 void CompareCsv::append(const CompareRow& row) {
   io::check_output_file(path_, "compare.csv");
   std::ofstream out(path_, std::ios::app | std::ios::binary);
-  const std::string line = compare_csv_row(row);
+  const std::string line = compare_csv_row(row, reference_error_rms_);
   out.write(line.data(), static_cast<std::streamsize>(line.size()));
   out.flush();
   if (!out) throw io::OutputError(fmt::format("appending to '{}' failed", path_.string()));

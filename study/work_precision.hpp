@@ -2,7 +2,14 @@
 // Work–precision studies: every solver at every setting against a tight-tolerance
 // reference of one output channel, on common output times.
 //
-//   error_rms = sqrt(mean (c - r)^2) / sqrt(mean r^2),   error_max = max |c - r|
+//   error_rms     = sqrt(mean (c - r)^2) / sqrt(mean r^2)            (relative to the RMS)
+//   error_rms_dynamic = sqrt(mean (c - r)^2) / sqrt(mean (r - mean r)^2)  (to the dynamic part)
+//   error_rms_abs = sqrt(mean (c - r)^2),   error_max = max |c - r|     (the channel's unit)
+//
+// A wheel force carries its static load: its error_rms is ~30x smaller than error_rms_dynamic.
+// The reference is a tight-tolerance run, or a stored reference of `railflex reference`
+// (study/reference_case.hpp) with its own error bar: a setting whose error is within the
+// reference's is marked (`below_reference_error`), not ranked as more accurate than possible.
 //
 // (c: the run's channel, r: the reference's, at the same output times). CPU time
 // (std::clock) covers the integration only, not the construction of the system. The
@@ -14,6 +21,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -45,6 +53,9 @@ struct CompareSpec {
   std::vector<double> steps;       // settings of fixed-step solvers [s]
   std::string reference_solver = "ida";
   double reference_tol = 1e-10;
+  // A stored reference instead (compare --reference FILE): its file's SHA-256 keys the
+  // comparison (reference_key) and no reference run is made.
+  std::string reference_file_sha256;
   // Adaptive settings: rtol = tol, atol = atol_ratio * tol (1: atol = rtol; coupled cases use
   // the case's solver.atol / solver.rtol, since their unknowns are ~1e-4 m).
   double atol_ratio = 1.0;
@@ -72,8 +83,12 @@ struct StopRequested : std::runtime_error {
 struct Reference {
   std::vector<double> t, values;
   bool from_cache = false;
-  std::filesystem::path file;  // cache file (if any)
+  std::filesystem::path file;  // cache file (if any), or the stored reference
   double cpu_s = 0.0;          // to compute it (0 when loaded)
+  // The reference's own error estimate over the compared window, in the channel's unit (a
+  // stored reference's total error bar); NaN: none (a tight-tolerance run states none).
+  double error_rms = std::numeric_limits<double>::quiet_NaN();
+  double error_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CompareRow {
@@ -86,6 +101,10 @@ struct CompareRow {
   // sqrt(mean (c - r)^2) / sqrt(mean (r - mean r)^2): the error over the reference's
   // dynamic part (a wheel force has a large static mean). NaN unless ok.
   double error_rms_dynamic = 0.0;
+  double error_rms_abs = 0.0;  // sqrt(mean (c - r)^2) [channel unit]; NaN unless ok
+  // error_rms_abs within the reference's error bar (Reference::error_rms): the setting's error
+  // cannot be resolved by this reference (false when the reference has no bar).
+  bool below_reference_error = false;
   std::string message;  // why it failed
 };
 
@@ -98,13 +117,23 @@ Reference compute_reference(const CompareSpec& spec);
 // One run; never throws for solver failures (they become status rows).
 CompareRow run_one(const CompareSpec& spec, const Reference& ref, const std::string& solver,
                    double setting);
+// A stored reference of `railflex reference` (its reference.json, or the directory holding it)
+// as the comparison's reference: spec.output_times become the reference's sample times within
+// (t_from, spec.t_end] and the channel's values and error bar (total: time integration plus
+// discretisation) are taken from the file. InputError if the channel is not in it or no sample
+// lies in the window.
+Reference load_stored_reference(CompareSpec& spec, const std::filesystem::path& file,
+                                double t_from);
+
 std::vector<CompareRow> run_compare(const CompareSpec& spec, const Reference& ref,
                                     const std::function<void(const CompareRow&)>& progress = {});
 // compare.csv: solver,setting,status,cpu_s,steps,rhs_evals,jac_evals,error_rms,error_max,
-// error_rms_dynamic
-void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows);
+// error_rms_dynamic,error_rms_abs,reference_error_rms,below_reference_error
+void write_compare_csv(const std::filesystem::path& path, const std::vector<CompareRow>& rows,
+                       double reference_error_rms = std::numeric_limits<double>::quiet_NaN());
 // One row of compare.csv, with its newline.
-std::string compare_csv_row(const CompareRow& row);
+std::string compare_csv_row(const CompareRow& row,
+                            double reference_error_rms = std::numeric_limits<double>::quiet_NaN());
 const std::string& compare_csv_header();
 // The complete rows of a compare.csv (a torn last line, e.g. after kill -9, is dropped);
 // empty if the file is absent or its header is not compare.csv's.
@@ -116,7 +145,8 @@ std::vector<CompareRow> read_compare_csv(const std::filesystem::path& path);
 // compare.key) and run_compare_resumable() skips their settings.
 class CompareCsv {
  public:
-  CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume);
+  CompareCsv(const std::filesystem::path& path, const std::string& key, bool resume,
+             double reference_error_rms = std::numeric_limits<double>::quiet_NaN());
   const std::vector<CompareRow>& resumed() const { return resumed_; }
   // Appends one complete row and flushes it.
   void append(const CompareRow& row);
@@ -124,6 +154,7 @@ class CompareCsv {
  private:
   std::filesystem::path path_;
   std::vector<CompareRow> resumed_;
+  double reference_error_rms_;
 };
 
 // run_compare with the settings that have a row in `done` taken from it; each new row goes to

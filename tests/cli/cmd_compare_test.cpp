@@ -1,6 +1,7 @@
 // `railflex compare`: compare.csv contract, reference cache, unstable rows, bad input.
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,7 +41,14 @@ TEST_CASE("compare writes compare.csv with ok and unstable rows and caches the r
   REQUIRE(rows.size() == 5);
   CHECK(rows[0] == std::vector<std::string>{"solver", "setting", "status", "cpu_s", "steps",
                                             "rhs_evals", "jac_evals", "error_rms", "error_max",
-                                            "error_rms_dynamic"});
+                                            "error_rms_dynamic", "error_rms_abs",
+                                            "reference_error_rms", "below_reference_error"});
+  CHECK(rows[1][11].empty());  // a SOLVER:TOL reference states no error bar
+  CHECK(rows[1][12] == "0");
+  // The absolute RMS error is the relative one times the reference's RMS, the same factor for
+  // every row (to the 7 digits of the file: 1e-6).
+  CHECK_THAT(std::stod(rows[1][10]) / std::stod(rows[1][7]),
+             Catch::Matchers::WithinRel(std::stod(rows[2][10]) / std::stod(rows[2][7]), 1e-6));
   CHECK(rows[1][0] == "cvode");
   CHECK(rows[1][2] == "ok");
   CHECK(rows[3][0] == "zhai");

@@ -43,6 +43,41 @@ TEST_CASE("railflex reference: a converged tolerance ladder with its error bars"
   CHECK(stored.samples.t.size() == 800);  // 0.08 s at the case's 10 kHz
   CHECK(stored.samples.channels.at(0) == "w1l_normal_force");
   CHECK(stored.errors.at(0).total_rms == j["channels"][0]["total"]["rms"].get<double>());
+
+  // compare against it: errors in the channel's unit and over its dynamic part beside the
+  // reference's own bar; a setting tighter than the reference's finest run (1e-9 < 1e-8) lies
+  // within the bar (the bar bounds the reference's true error: tests/study/reference_test.cpp),
+  // a loose one (1e-4) far outside it.
+  const fs::path cmp = cli_scratch_dir() / "reference_compare";
+  fs::remove_all(cmp);
+  const auto c = run_cli("compare " + kCase +
+                         " --t-end 0.08 --transient 0.04 --solvers ida --tolerances 1e-4,1e-9"
+                         " --reference " + (out / "reference.json").string() + " --out " +
+                         cmp.string());
+  INFO(c.out << c.err);
+  REQUIRE(c.code == 0);
+  CHECK_THAT(c.out, Contains("its error bar"));
+  const auto rows = railflex::testing::read_csv(cmp / "compare.csv");
+  REQUIRE(rows.size() == 3);
+  REQUIRE(rows[0].size() == 13);
+  CHECK(rows[0][10] == "error_rms_abs");
+  CHECK(rows[0][11] == "reference_error_rms");
+  const double bar = stored.errors.at(0).total_rms;
+  CHECK_THAT(std::stod(rows[1][11]), Catch::Matchers::WithinRel(bar, 1e-6));  // %.6e in the file
+  CHECK(rows[1][1] == "0.0001");
+  CHECK(std::stod(rows[1][10]) > 10.0 * bar);
+  CHECK(rows[1][12] == "0");
+  CHECK(rows[2][12] == "1");
+  // The same table from the same reference (a resumed comparison is keyed on its files).
+  const auto again = run_cli("compare " + kCase +
+                             " --t-end 0.08 --transient 0.04 --solvers ida --tolerances "
+                             "1e-4,1e-9 --no-resume --reference " +
+                             out.string() + " --out " + cmp.string());
+  REQUIRE(again.code == 0);
+  const auto rows2 = railflex::testing::read_csv(cmp / "compare.csv");
+  REQUIRE(rows2.size() == rows.size());
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    for (std::size_t i : {7u, 8u, 9u, 10u, 11u, 12u}) CHECK(rows2[k][i] == rows[k][i]);
 }
 
 TEST_CASE("railflex reference: an unreachable target is reported, with the channel",
