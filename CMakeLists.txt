@@ -11,6 +11,14 @@ endif()
 
 option(RAILFLEX_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RAILFLEX_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Off in the asan preset: the Python module would be loaded by /usr/bin/python3, which is not
+# built with the sanitizers (the ASan runtime must come first in a process), and the package test
+# links examples/cpp against the installed libraries without the sanitizer runtime. The release
+# suite runs both.
+option(RAILFLEX_PYTHON_MODULE "Build the Python module (pybind11) and its tests" ON)
+option(RAILFLEX_PACKAGE_TEST "Test the installed CMake package (ctest)" ON)
+# libFuzzer targets in fuzz/ (clang only; the `fuzz` preset, docs/fuzzing.md).
+option(RAILFLEX_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 # Debian 12 packages (scripts/install-deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -131,4 +139,10 @@ add_subdirectory(python)
 include(cmake/railflexPackage.cmake)
 if(RAILFLEX_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(RAILFLEX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAILFLEX_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  add_subdirectory(fuzz)
 endif()

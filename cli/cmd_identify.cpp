@@ -10,6 +10,7 @@
 // Writes DIR/fit.json, DIR/fit_timeseries.csv or DIR/fit_spectra.csv (measured against fitted)
 // and DIR/case.resolved.toml at the estimate (one per measured run), each atomically.
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <chrono>
 #include <cmath>
@@ -149,6 +150,13 @@ void check_options(const Options& o) {
   if (o.jobs < 1) throw InputError(fmt::format("--jobs {} must be >= 1", o.jobs));
   if (!(o.step_tolerance > 0.0))
     throw InputError(fmt::format("--step-tolerance {} must be > 0", o.step_tolerance));
+  if (!std::isfinite(o.t_begin) || !std::isfinite(o.t_end))
+    throw InputError(
+        fmt::format("--t-begin {} / --t-end {}: expected finite times in s", o.t_begin, o.t_end));
+  for (std::size_t i = 0; i < o.channels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.channels[i] == o.channels[j])
+        throw InputError(fmt::format("--channel {} is given twice", o.channels[i]));
 }
 
 // The experiments: one per --measured FILE[;key=value...], its record read and checked.
@@ -278,6 +286,9 @@ nlohmann::json solver_check_json(const id::SolverCheck& c, double rtol, double a
 
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  // Ceres' own log lines (glog warnings, e.g. from the covariance) are not for the user: the
+  // fit's outcome is reported below and in fit.json.
+  FLAGS_minloglevel = google::GLOG_ERROR;
   check_options(o);
   const auto kind = residual_kind(o.residual);
   std::vector<id::FitParameter> params;
@@ -456,9 +467,14 @@ int run(const Options& o) {
   if (!note.empty()) fmt::print("  sensitivities not used: {}\n", note);
   for (const auto& [k, f] : r.failures)
     fmt::print("  failed simulations, {}: {} (first: {})\n", k, f.count, f.message.substr(0, 200));
-  for (std::size_t i = 0; i < params.size(); ++i)
-    fmt::print("  {} = {:.6g} +- {:.3g}  (initial {:.6g})\n", params[i].name, r.estimate[i],
-               fo.sigma_known ? r.std_error[i] : r.std_error_scaled[i], params[i].initial);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const double se = fo.sigma_known ? r.std_error[i] : r.std_error_scaled[i];
+    fmt::print("  {} = {:.6g} {}  (initial {:.6g})\n", params[i].name, r.estimate[i],
+               std::isfinite(se) ? fmt::format("+- {:.3g}", se)
+                                 : std::string("(standard error undetermined: the residuals do "
+                                               "not constrain it)"),
+               params[i].initial);
+  }
   fmt::print("  reduced chi-square {:.4g} ({} residuals)\n", r.reduced_chi2, r.num_residuals);
   if (!r.identifiability.message.empty()) fmt::print("  {}\n", r.identifiability.message);
   if (check.done)

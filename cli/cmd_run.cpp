@@ -2,10 +2,13 @@
 // [--check] [--resolve]`: the coupled vehicle-track simulation of a run case (docs/run.md).
 #include <fmt/format.h>
 
+#include <cstring>
 #include <iostream>
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/interrupt.hpp"
+#include "io/atomic_file.hpp"
 #include "io/run_case.hpp"
 #include "model/common/errors.hpp"
 #include "run/run_driver.hpp"
@@ -23,6 +26,7 @@ struct RunOptions {
   bool check = false;
   bool resolve = false;
   bool quiet = false;
+  double max_output = 4e9;
 };
 
 void print_case(const railflex::io::RunCase& c) {
@@ -82,12 +86,36 @@ int run(const RunOptions& o) {
     print_case(c);
     return 0;
   }
-  auto system = rr::for_integrator(rr::make_system(c), c.solver.name);
+  railflex::io::check_output_dir(o.out, "--out");
+  std::unique_ptr<railflex::model::DaeSystem> system;
+  try {
+    system = rr::for_integrator(rr::make_system(c), c.solver.name);
+  } catch (const railflex::ModelError& e) {
+    // Name the case: the model's own message knows no file.
+    throw railflex::ModelError(fmt::format(
+        "{}: the model of the case cannot be built or brought to its static equilibrium: {}",
+        o.case_file, e.what()));
+  }
   auto integrator =
       railflex::solvers::make_integrator(c.solver.name, rr::integrator_options(c.solver, *system));
   auto d = rr::driver_options(c, *system, o.out);
   d.progress = o.quiet ? nullptr : &std::cerr;
+  if (!(o.max_output >= 0.0))
+    throw railflex::InputError(fmt::format(
+        "option --max-output: expected bytes >= 0 (0: no limit), got {}", o.max_output));
+  d.max_output_bytes = o.max_output;
+  // From here on SIGINT/SIGTERM stop the run at its next step (before: their default action).
+  railflex::cli::install_interrupt_handlers();
+  d.stop_requested = railflex::cli::interrupt_poll();
   const auto r = rr::run_simulation(*system, *integrator, d);
+  if (r.interrupted_by != 0) {
+    std::cerr << fmt::format(
+        "railflex run: interrupted by {} at t = {:.9g} s; time histories up to t = {:.6g} s kept "
+        "in {}; statistics in {}\n",
+        strsignal(r.interrupted_by), r.stats.t, r.t_reached,
+        (d.out_dir / "timeseries.csv.partial").string(), (d.out_dir / "failure.json").string());
+    return 128 + r.interrupted_by;
+  }
   if (!r.ok) {
     std::cerr << fmt::format("railflex run: solver failure at t = {:.9g} s ({}): {}\n", r.stats.t,
                              r.failure_flag, r.failure);
@@ -104,7 +132,7 @@ int run(const RunOptions& o) {
     std::cerr << fmt::format("  time histories up to t = {:.6g} s kept in {}; diagnostic in {}\n",
                              r.t_reached, (d.out_dir / "timeseries.csv.partial").string(),
                              (d.out_dir / "failure.json").string());
-    return 3;
+    return railflex::cli::kExitSolverFailure;
   }
   print_summary(r);
   // A loaded contact point displaced by a fourth minimum (more than 3 per wheel) is a model
@@ -137,6 +165,9 @@ const bool registered = railflex::cli::register_command(
                    "validate the case and print its self-contained resolved form (as "
                    "DIR/case.resolved.toml) to stdout, without simulating");
       app.add_flag("--quiet", o->quiet, "no progress line");
+      app.add_option("--max-output", o->max_output,
+                     "refuse a run whose time series would exceed this many bytes (0: no limit)")
+          ->capture_default_str();
       return [o] { return run(*o); };
     });
 

@@ -44,7 +44,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/railflexConfig.cmake
 
 # Test: install into a temporary prefix, build examples/cpp against it with find_package(railflex)
 # and run it (cmake/test_package.cmake).
-if(RAILFLEX_BUILD_TESTS)
+if(RAILFLEX_BUILD_TESTS AND RAILFLEX_PACKAGE_TEST)
   add_test(NAME "package: install, find_package(railflex), build and run examples/cpp"
     COMMAND ${CMAKE_COMMAND}
       -DBUILD_DIR=${CMAKE_BINARY_DIR}

@@ -326,8 +326,9 @@ void track_keys(Table& t) {
 
   t.table("track.sleeper", required("with an FE description"), "the sleepers (rigid bodies)");
   t.number("track.sleeper.spacing", "m", required(), gt(0), "sleeper spacing (bay length)");
-  t.integer("track.sleeper.count", required(), ge(2),
-            "number of sleepers; the rail overhangs one bay beyond the end sleepers");
+  t.integer("track.sleeper.count", required(), closed(2, 10000),
+            "number of sleepers (at most 10 000: the FE track's size and the work of a run or "
+            "a receptance grow with it); the rail overhangs one bay beyond the end sleepers");
   t.number("track.sleeper.mass", "kg", required(), gt(0), "mass of a whole sleeper");
   t.number("track.sleeper.roll_inertia", "kg m^2", required(), gt(0),
            "sleeper roll inertia about the track axis");
@@ -428,8 +429,9 @@ void contact_keys(Table& t) {
            "Hunt-Crossley contact damping; 0 = none");
   t.choice("contact.creep", "creep law", {"kalker", "she", "fastsim", "polach"}, def("she"),
            "tangential law: Kalker linear, Kalker + Shen-Hedrick-Elkins, FASTSIM, Polach");
-  t.number("contact.friction", "1", def(c.friction), gt(0),
-           "friction coefficient mu; for a frictionless study set contact.tangential = false");
+  t.number("contact.friction", "1", def(c.friction), open_closed(0, 1),
+           "friction coefficient mu (wheel-rail: about 0.05 wet to 0.6 dry); for a frictionless "
+           "study set contact.tangential = false");
   t.boolean("contact.tangential", def(c.tangential), "false: normal contact only, no creep forces");
   t.number("contact.second_point_gap", "m", def(c.second_point_gap), gt(0),
            "a candidate becomes a wheel's extra contact point below this gap, leaves above "
@@ -491,7 +493,7 @@ void wheelset_keys(Table& t) {
   t.number("wheelset.mode.<name>.damping_ratio", "1",
            optional("wheelset.damping_ratio, else the modal data's"), closed_open(0, 1),
            "modal damping ratio of this mode");
-  t.number("wheelset.fmax", "Hz", def(sc.wheelset.max_frequency_hz), ge(0),
+  t.number("wheelset.fmax", "Hz", def(sc.wheelset.max_frequency_hz), closed(0, 2e4),
            "mode cut-off: the run keeps the modes up to this frequency and the built-in FE "
            "solves up to it; 0 = no cut-off (a modal file's modes all, the FE's up to "
            "wheelset.fe.modes.fmax_hz)");
@@ -592,16 +594,16 @@ void wheelset_keys(Table& t) {
            "hub centre from the rim centre, + outward");
 
   t.table("wheelset.fe.mesh", optional("defaults"), "mesh of 9-node elements");
-  t.number("wheelset.fe.mesh.element_size", "m", def(mesh.element_size), gt(0),
-           "target edge length");
-  t.integer("wheelset.fe.mesh.min_web_layers", def(mesh.min_web_layers), ge(1),
+  t.number("wheelset.fe.mesh.element_size", "m", def(mesh.element_size), closed(0.002, 0.2),
+           "target edge length (at least 2 mm: the equations grow as 1/size^2)");
+  t.integer("wheelset.fe.mesh.min_web_layers", def(mesh.min_web_layers), closed(1, 20),
             "elements through the web thickness");
-  t.integer("wheelset.fe.mesh.refine", def(mesh.refine), ge(1),
+  t.integer("wheelset.fe.mesh.refine", def(mesh.refine), closed(1, 8),
             "multiplies every division count, for nested meshes");
   t.table("wheelset.fe.modes", optional("defaults"), "modal solve");
   t.number("wheelset.fe.modes.damping_ratio", "1", def(modes.damping_ratio), closed_open(0, 1),
            "damping ratio given to every mode; wheelset.damping_ratio overrides it");
-  t.number("wheelset.fe.modes.fmax_hz", "Hz", def(modes.fmax_hz), gt(0),
+  t.number("wheelset.fe.modes.fmax_hz", "Hz", def(modes.fmax_hz), open_closed(0, 2e4),
            "upper frequency of the modal solve; wheelset.fmax > 0 overrides it");
   t.array("wheelset.fe.modes.harmonics", KeyKind::kIntegerArray, "1",
           optional(fmt::format("[{}]", fmt::join(modes.harmonics, ", "))), closed(0, 20),
@@ -624,7 +626,8 @@ void irregularity_keys(Table& t) {
   t.choice(i + "rails", "rails", {"both", "left", "right"}, def("both"),
            "rails it applies to; one rail: vertical and alignment only");
   t.when("type = \"harmonic\"");
-  t.number(i + "wavelength", "m", required(), gt(0), "wavelength");
+  t.number(i + "wavelength", "m", required(), closed(1e-3, 1e4),
+           "wavelength (1 mm, below the shortest corrugation, to 10 km)");
   t.number(i + "amplitude", "m", required(), any(), "semi-amplitude");
   t.choice(i + "component", "irregularity component",
            {"vertical", "alignment", "lateral", "cross_level", "gauge"}, def("vertical"),
@@ -647,7 +650,8 @@ void irregularity_keys(Table& t) {
   t.integer(i + "n_waves", def(p.n_waves), closed(1, 1e7), "frequency bins per component");
   t.integer(i + "seed", def(p.seed), closed(0, 9007199254740992.0),
             "random seed of the phases; same seed, same track");
-  t.number(i + "scale", "1", def(p.scale), any(), "multiplies every amplitude");
+  t.number(i + "scale", "1", def(p.scale), ge(0),
+           "multiplies every amplitude (another seed, not a negative scale, gives another track)");
   t.number(i + "tabulate_step", "m", def(0.0), ge(0),
            "0: exact series; > 0: cubic Hermite table of this step, <= lambda_min / 8");
   t.number(i + "x_begin", "m", optional("required when tabulating"), any(),
@@ -665,15 +669,20 @@ void irregularity_keys(Table& t) {
 void run_keys(Table& t) {
   const model::SystemConfig sc;
   t.table("run", required(), "the run");
-  t.number("run.speed", "m/s", required(), gt(0), "forward speed of the vehicle");
+  t.number("run.speed", "m/s", required(), closed(0.1, 200),
+           "forward speed of the vehicle (0.36 to 720 km/h)");
   t.number("run.t_end", "s", required(), gt(0), "simulated time");
   t.number("run.transient", "s", def(0.0), ge(0),
            "start excluded from statistics and spectra, < run.t_end");
-  t.number("run.sample_rate", "Hz", required(), gt(0), "output sampling rate of the channels");
+  t.number("run.sample_rate", "Hz", required(), gt(0),
+           "output sampling rate of the channels (railflex run --max-output bounds the size of "
+           "the time series)");
   t.number("run.x_start", "m",
            derived("FE end zone (track.ends.damping_zone_length) + vehicle.bogie.semi_spacing + "
                    "vehicle.wheelset.semi_wheelbase + 5 m"),
-           any(), "track position of the vehicle centre at t = 0");
+           closed(-1e5, 1e5),
+           "track position of the vehicle centre at t = 0 (within 100 km: the track coordinate "
+           "keeps 1e-11 m of precision)");
   t.number("run.fade_in", "m", def(2.0), ge(0),
            "irregularities fade in (raised cosine) over this length from the leading wheelset's "
            "start");
@@ -685,7 +694,8 @@ void run_keys(Table& t) {
   t.choice("solver.name", "integrator",
            {"ida", "cvode", "dopri5", "rk4", "rosenbrock4", "zhai", "genalpha", "newmark"},
            def(s.name), "time integrator, docs/solver-comparison.md");
-  t.number("solver.rtol", "1", def(s.rtol), gt(0), "relative tolerance");
+  t.number("solver.rtol", "1", def(s.rtol), closed(1e-14, 0.1),
+           "relative tolerance (1e-14, near round-off, to 0.1)");
   t.number("solver.atol", "m or rad", def(s.atol), gt(0),
            "absolute tolerance of the positions and contact parameters");
   t.number("solver.atol_velocity", "m/s or rad/s", def(s.atol_velocity), ge(0),

@@ -1,10 +1,13 @@
 #include "run/analyses.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
+#include <ostream>
 
 #include "io/profile_files.hpp"
 #include "io/track_file.hpp"
@@ -17,15 +20,25 @@ namespace railflex::run {
 
 WheelsetModesRun wheelset_modes(const std::filesystem::path& file,
                                 const std::vector<std::string>& overrides, double fmax,
-                                const std::vector<int>& harmonics) {
+                                const std::vector<int>& harmonics, std::ostream* progress) {
   WheelsetModesRun r;
   r.wheelset = io::load_wheelset_case(file, overrides);
   auto& c = r.wheelset;
   if (fmax != 0) {
-    if (!(fmax > 0)) throw InputError("--fmax must be a positive frequency in Hz");
+    if (!(fmax > 0 && fmax <= 2e4))
+      throw InputError(fmt::format(
+          "--fmax {}: expected a frequency in (0, 20000] Hz (as wheelset.fe.modes.fmax_hz)", fmax));
     c.options.fmax_hz = fmax;
   }
   if (!harmonics.empty()) c.options.harmonics = harmonics;
+  for (int h : c.options.harmonics)
+    if (h < 0 || h > 20)
+      throw InputError(fmt::format("--harmonics: {} is not a harmonic in 0..20", h));
+  if (progress)
+    *progress << fmt::format(
+                     "modes: solving the axisymmetric FE of '{}' for harmonics {} up to {} Hz...\n",
+                     c.name, fmt::join(c.options.harmonics, ","), c.options.fmax_hz)
+              << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
   r.modes = model::wheelset::compute_wheelset_modes(c.geometry, c.material, c.options);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -163,10 +176,24 @@ Receptance track_receptance(const ReceptanceSpec& o) {
   r.x = o.at == "midspan" ? model::central_midspan_x(track) : model::central_sleeper_x(track);
   r.dofs = track.size();
   for (int i = 0; i < static_cast<int>(count); ++i) r.f.push_back(o.f_from + i * o.f_step);
-  r.alpha = model::point_receptance(track, rail, r.x,
-                                    o.dir == "vertical" ? model::ReceptanceDirection::vertical
-                                                        : model::ReceptanceDirection::lateral,
-                                    r.f);
+  const auto dir = o.dir == "vertical" ? model::ReceptanceDirection::vertical
+                                       : model::ReceptanceDirection::lateral;
+  // In batches of a twentieth, for the progress line (one sparse complex solve per frequency).
+  const std::size_t batch =
+      o.progress ? std::max<std::size_t>(1, r.f.size() / 20) : std::max<std::size_t>(1, r.f.size());
+  r.alpha.reserve(r.f.size());
+  for (std::size_t i = 0; i < r.f.size(); i += batch) {
+    const std::vector<double> part(
+        r.f.begin() + static_cast<std::ptrdiff_t>(i),
+        r.f.begin() + static_cast<std::ptrdiff_t>(std::min(r.f.size(), i + batch)));
+    const auto a = model::point_receptance(track, rail, r.x, dir, part);
+    r.alpha.insert(r.alpha.end(), a.begin(), a.end());
+    if (o.progress)
+      *o.progress << fmt::format("\rreceptance: {} / {} frequencies ({} DOFs)", r.alpha.size(),
+                                 r.f.size(), r.dofs)
+                  << std::flush;
+  }
+  if (o.progress) *o.progress << "\n";
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include <complex>
 #include <filesystem>
+#include <iosfwd>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,11 +28,13 @@ struct WheelsetModesRun {
   double seconds = 0.0;  // wall time of the modal solve
 };
 
-// Free-free modes of the wheelset file (overrides: "key=value" as its --set); fmax > 0 replaces
-// the file's modes.fmax_hz (0: the file's), non-empty harmonics replace the file's.
+// Free-free modes of the wheelset file (overrides: "key=value" as its --set); fmax in
+// (0, 20000] Hz replaces the file's modes.fmax_hz (0: the file's), non-empty harmonics (0..20)
+// replace the file's. progress (non-null): a line saying what is solved, before the solve.
 WheelsetModesRun wheelset_modes(const std::filesystem::path& file,
                                 const std::vector<std::string>& overrides = {}, double fmax = 0.0,
-                                const std::vector<int>& harmonics = {});
+                                const std::vector<int>& harmonics = {},
+                                std::ostream* progress = nullptr);
 
 // --- railflex contact (docs/contact-geometry.md) -------------------------------------------------
 
@@ -83,6 +86,7 @@ struct ReceptanceSpec {
   std::string dir = "vertical";        // vertical | lateral
   std::string rail = "left";           // left | right
   double f_from = 10.0, f_to = 3000.0, f_step = 2.0;  // Hz
+  std::ostream* progress = nullptr;  // non-null: a progress line (frequencies done of all)
 };
 
 struct Receptance {

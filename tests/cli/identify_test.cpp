@@ -125,7 +125,7 @@ TEST_CASE("railflex identify rejects bad input before fitting") {
   }
   r = run_cli("identify " + kCase + " --measured " + nan_file.string() + " " + cz);
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("identify_nan.csv") && Contains("not a finite value"));
+  CHECK_THAT(r.err, Contains("identify_nan.csv") && Contains("not a finite number"));
 }
 
 namespace {

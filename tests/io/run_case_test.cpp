@@ -85,10 +85,11 @@ TEST_CASE("run case: the paper sleeper case loads", "[io][run]") {
   CHECK(1.0 / (c.run.t_end - c.run.transient) <= 2.0 + 1e-12);
   const auto c4 = load_run_case(kSrc / "cases/paper/sleeper-300-model4.toml");
   CHECK(c4.system.wheelset.model == railflex::model::WheelsetModel::kFull);
-  // wheelset.fmax = 600 Hz: the model's cut-off and the built-in FE's upper frequency.
-  CHECK(c4.system.wheelset.max_frequency_hz == 600.0);
+  // wheelset.fmax = 480 Hz (the paper's five modes): the model's cut-off and the built-in FE's
+  // upper frequency.
+  CHECK(c4.system.wheelset.max_frequency_hz == 480.0);
   REQUIRE(c4.wheelset_fe);
-  CHECK(c4.wheelset_fe->options.fmax_hz == 600.0);
+  CHECK(c4.wheelset_fe->options.fmax_hz == 480.0);
 }
 
 TEST_CASE("run case: a typo is reported with its line and the intended key", "[io][run]") {
@@ -111,8 +112,8 @@ TEST_CASE("run case: missing required parameters", "[io][run]") {
 
 TEST_CASE("run case: speed <= 0 and other out-of-range values", "[io][run]") {
   const auto p = write("speed.toml", base_case());
-  CHECK_THAT(error_of(p, {"run.speed=0"}), Contains("run.speed must be > 0"));
-  CHECK_THAT(error_of(p, {"run.speed=-5.0"}), Contains("run.speed must be > 0"));
+  CHECK_THAT(error_of(p, {"run.speed=0"}), Contains("run.speed must be in [0.1, 200] m/s"));
+  CHECK_THAT(error_of(p, {"run.speed=-5.0"}), Contains("run.speed must be in [0.1, 200] m/s"));
   CHECK_THAT(error_of(p, {"run.transient=0.6"}), Contains("transient"));
   CHECK_THAT(error_of(p, {"wheelset.model=7"}), Contains("wheelset.model"));
   CHECK_THAT(error_of(p, {"contact.creep=\"linear\""}), Contains("contact.creep"));

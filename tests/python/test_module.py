@@ -151,7 +151,9 @@ class AnalysesTest(unittest.TestCase):
         self.assertTrue(np.all(np.diff(m.frequency_hz) >= 0))
         with self.assertRaises(railflex.InputError) as ctx:
             railflex.modes(WHEELSET, fmax=-1)
-        self.assertEqual(str(ctx.exception), "--fmax must be a positive frequency in Hz")
+        self.assertEqual(
+            str(ctx.exception),
+            "--fmax -1: expected a frequency in (0, 20000] Hz (as wheelset.fe.modes.fmax_hz)")
 
     def test_contact_and_receptance_errors(self):
         with self.assertRaises(railflex.InputError) as ctx:

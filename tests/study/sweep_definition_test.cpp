@@ -159,12 +159,14 @@ TEST_CASE("sweep file: the paper sweeps load and have the paper's points", "[stu
   const fs::path dir = fs::path(RAILFLEX_SOURCE_DIR) / "cases/sweeps";
   const auto fig6 = st::expand_points(st::load_sweep(dir / "paper-fig06-07-sleeper.toml"));
   CHECK(fig6.size() == 4);
-  for (const char* irr : {"paper-fig12-14-irr1.toml", "paper-fig13-15-irr2.toml"}) {
+  for (const char* irr : {"paper-fig12-14-irr1.toml", "paper-fig13-15-irr2.toml",
+                          "paper-fig12-14-irr1-left.toml", "paper-fig13-15-irr2-left.toml"}) {
     const auto d = st::load_sweep(dir / irr);
     // Models I, II, IV x 200..400 km/h in 25 km/h steps.
     CHECK(st::expand_points(d).size() == 27);
     REQUIRE(d.axes.size() == 2);
     CHECK(d.axes[1].values.size() == 9);
   }
-  CHECK(st::expand_points(st::load_sweep(dir / "paper-fig10-11-psd.toml")).size() == 2);
+  // Models I, IV x the irregularity on both rails or on the left rail.
+  CHECK(st::expand_points(st::load_sweep(dir / "paper-fig10-11-psd.toml")).size() == 4);
 }
