@@ -9,7 +9,8 @@
 //           (cases/paper/sleeper-300-model1.toml, 2 % noise), time-domain residuals;
 //   track3: pad, ballast and subgrade stiffness from 1 s of axle-box spectra (log-PSD bands,
 //           20-1000 Hz) under a random irregularity whose phases the fit does not know
-//           (cases/paper/psd-300-model1.toml, measured with another seed).
+//           (cases/paper/psd-300-model1.toml, vertical component only, measured with another
+//           seed).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -65,6 +66,10 @@ Scenario scenario(const std::string& name) {
     s.t0 = 0.005, s.t1 = 0.03, s.fs = 5000, s.noise = 0.02;
   } else {
     s.case_file = RAILFLEX_SOURCE_DIR "/cases/paper/psd-300-model1.toml";
+    // Vertical irregularity only: the vertical track stiffnesses are fitted from vertical
+    // axle-box accelerations, and the lateral components bring two-point tread contact, on which
+    // the case fails at present (docs/identification.md, "Performance").
+    s.sets = {"irregularity.rough.components=\"vertical\""};
     s.truth_sets = {"irregularity.rough.seed=7"};
     s.params = {param("track.pad.kz", 5e7), param("track.ballast.kz", 1.2e8),
                 param("track.subgrade.kz", 1.0e8)};
