@@ -103,9 +103,19 @@ ProfilePoints read_simpack_profile(const std::filesystem::path& path) {
         throw InputError(where + ": " + key + " = '" + val + "': expected a number");
       return v;
     };
-    if (key == "type" && p.simpack_type < 0 && !seen_points)
-      p.simpack_type = static_cast<int>(number());
-    else if (key == "shift.y")
+    // A mode flag: 0 or 1 (SIMPACK's profile header); anything else would not fit an int.
+    auto flag = [&]() {
+      const double v = number();
+      if (v != 0.0 && v != 1.0)
+        throw InputError(where + ": " + key + " = '" + val + "': expected 0 or 1");
+      return static_cast<int>(v);
+    };
+    if (key == "type" && p.simpack_type < 0 && !seen_points) {
+      const double v = number();
+      if (v != std::floor(v) || std::abs(v) > 1e6)
+        throw InputError(where + ": type = '" + val + "': expected an integer (1: wheel, 0: rail)");
+      p.simpack_type = static_cast<int>(v);
+    } else if (key == "shift.y")
       shift_y = number();
     else if (key == "shift.z")
       shift_z = number();
@@ -120,11 +130,11 @@ ProfilePoints read_simpack_profile(const std::filesystem::path& path) {
     else if (key == "bound.z.max")
       bz_max = number();
     else if (key == "mirror.y")
-      mirror_y = static_cast<int>(number());
+      mirror_y = flag();
     else if (key == "mirror.z")
-      mirror_z = static_cast<int>(number());
+      mirror_z = flag();
     else if (key == "inversion")
-      inversion = static_cast<int>(number());
+      inversion = flag();
     else if (key == "units.len.f")
       len_f = number();
     else if (key == "point.dist.min")

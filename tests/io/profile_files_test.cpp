@@ -79,6 +79,25 @@ TEST_CASE("Profile files: bad input names the file - line and expected form", "[
   CHECK_THAT(message_of([&] { io::read_simpack_profile(badpt); }), Contains("badpt.prw:3"));
 }
 
+TEST_CASE("SIMPACK flags out of range are bad input, not a crash (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_profile: inversion = 1555555555 (and a type beyond an int) was converted to int, which
+  // UBSan reports; a mode flag is 0 or 1, the type an integer.
+  const std::string points = "point.begin\n0 0\n1 0.1\n2 0.3\n3 0.6\n4 1\npoint.end\n";
+  const auto inv = write_temp("inv.prw",
+                              "header.begin\n type = 1\n inversion = 1555555555\n"
+                              "header.end\n" +
+                                  points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(inv); }),
+             Contains("inv.prw:3") && Contains("inversion") && Contains("expected 0 or 1"));
+  const auto mir = write_temp("mir.prw", "mirror.y = 2\n" + points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(mir); }),
+             Contains("mir.prw:1") && Contains("mirror.y") && Contains("expected 0 or 1"));
+  const auto type = write_temp("type.prw", "type = 1.55e19\n" + points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(type); }),
+             Contains("type.prw:1") && Contains("expected an integer"));
+}
+
 TEST_CASE("Profile names and file kinds", "[io]") {
   CHECK_THAT(message_of([] { io::load_wheel_profile("S1003"); }),
              Contains("unknown wheel profile") && Contains("S1002"));
