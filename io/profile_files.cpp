@@ -286,6 +286,8 @@ DrTable read_dr_table(const std::filesystem::path& path) {
     std::istringstream ls(line);
     std::vector<std::string> fields;
     for (std::string f; ls >> f;) fields.push_back(f);
+    // A row of separators only (",", as a spreadsheet writes an empty row) is blank.
+    if (fields.empty()) continue;
     auto parse = [&](const std::string& f, double& v) {
       char* end = nullptr;
       v = std::strtod(f.c_str(), &end);

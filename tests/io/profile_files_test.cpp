@@ -98,6 +98,18 @@ TEST_CASE("SIMPACK flags out of range are bad input, not a crash (found by fuzzi
              Contains("type.prw:1") && Contains("expected an integer"));
 }
 
+TEST_CASE("dr table: a row of separators only is blank, not a crash (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_dr_table: a line "," left no field, and the first field was read from an empty list.
+  const auto crash = write_temp("crash_dr.txt", std::string(",\n-\x8e\xcd\xdf\xd5\0#04\n", 12));
+  CHECK_THAT(message_of([&] { io::read_dr_table(crash); }), Contains("crash_dr.txt"));
+  const auto gaps = write_temp("gaps_dr.csv", "y,dr\n-0.01,-0.0004\n,\n0,0\n,,\n0.01,0.0004\n");
+  const io::DrTable t = io::read_dr_table(gaps);
+  REQUIRE(t.y.size() == 3);
+  CHECK(t.y[1] == 0.0);
+  CHECK(t.dr[2] == 0.0004);
+}
+
 TEST_CASE("Profile names and file kinds", "[io]") {
   CHECK_THAT(message_of([] { io::load_wheel_profile("S1003"); }),
              Contains("unknown wheel profile") && Contains("S1002"));
