@@ -71,6 +71,8 @@ fs::path make_fixtures() {
   write(t / "flipped-rail.txt", rail_points([](int, double&, double& z) { z = -z; }));
   write(t / "nopoints.prw", "header.begin\n  type = 1\nheader.end\n");
   write(t / "badpoint.prw", "point.begin\n 1 x\npoint.end\n");
+  write(t / "badflag.prw", "header.begin\n  type = 1\n  inversion = 1555555555\nheader.end\n");
+  write(t / "dr-commas.txt", ",\n,,\n");
   // One bending mode with the interface on the CRH tape circles (+-0.7465 m, r0 0.43 m).
   const std::string ok = railflex::io::modal_data_to_json(
       railflex::testing::one_mode_modal_data(0.7465, 0.43, 1.0, 0.0, {0.0, 0.0, 0.0}));
