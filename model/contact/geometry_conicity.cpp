@@ -268,7 +268,10 @@ EquivalentConicity equivalent_conicity_harmonic(std::span<const double> y,
   double c = std::clamp(centring_position(y, dr), c_min, c_max);
   const double m = moments(c).first;
   if (m != 0.0 && c_min < c_max) {
-    const double dir = m > 0.0 ? -1.0 : 1.0, step = 0.125 * amplitude;
+    // A step of A/8, or 1/4096 of the centre's range when that is longer (at most 4096 steps:
+    // a table spanning 1e36 m would otherwise take forever; found by fuzzing).
+    const double dir = m > 0.0 ? -1.0 : 1.0,
+                 step = std::max(0.125 * amplitude, (c_max - c_min) / 4096.0);
     double a = c, b = c;
     for (;;) {
       b = std::clamp(a + dir * step, c_min, c_max);

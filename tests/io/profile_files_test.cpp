@@ -3,11 +3,13 @@
 #include "io/profile_files.hpp"
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "model/common/errors.hpp"
+#include "model/contact/geometry_conicity.hpp"
 
 using namespace railflex;
 using Catch::Matchers::Contains;
@@ -108,6 +110,35 @@ TEST_CASE("dr table: a row of separators only is blank, not a crash (found by fu
   REQUIRE(t.y.size() == 3);
   CHECK(t.y[1] == 0.0);
   CHECK(t.dr[2] == 0.0004);
+}
+
+TEST_CASE("dr table: the harmonic conicity of a table spanning 1e36 m ends (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_dr_table: the centre was bracketed in steps of A/8 across the whole table, which never
+  // ended for a y of -7.8e36 m; the steps are now at least 1/4096 of the range.
+  const std::string text(
+      "\x23\x01\x00\x7f\x89\x20\x79\x20\x84\x72\x0a\x2d\x30\x01\x00\x00\x18\x30\x30\x30\x34\x0a"
+      "\x2d\x30\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\xff\xff\xff\x63\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x2e\x30\x30\x35\x20\x2d\x30\x2e\x30\x30\x30\x31\x0a\x30\x20\x30\x0a\x30"
+      "\x30\x35\x20\x30\x34\x0a",
+      226);
+  const io::DrTable t = io::read_dr_table(write_temp("wide_dr.txt", text));
+  REQUIRE(t.y.front() < -1e36);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    model::equivalent_conicity_harmonic(t.y, t.dr, 0.003);
+  } catch (const InputError&) {
+  }
+  // At most 4096 bracket steps and 200 bisections of a few table rows: milliseconds; the bound
+  // leaves room for a loaded machine and sanitizers.
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20.0);
 }
 
 TEST_CASE("Profile names and file kinds", "[io]") {
