@@ -3,11 +3,13 @@
 #include "io/profile_files.hpp"
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "model/common/errors.hpp"
+#include "model/contact/geometry_conicity.hpp"
 
 using namespace railflex;
 using Catch::Matchers::Contains;
@@ -77,6 +79,66 @@ TEST_CASE("Profile files: bad input names the file - line and expected form", "[
   CHECK_THAT(message_of([&] { io::read_simpack_profile(noblock); }), Contains("point.begin"));
   const auto badpt = write_temp("badpt.prw", "point.begin\n1 2\n3 x\npoint.end\n");
   CHECK_THAT(message_of([&] { io::read_simpack_profile(badpt); }), Contains("badpt.prw:3"));
+}
+
+TEST_CASE("SIMPACK flags out of range are bad input, not a crash (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_profile: inversion = 1555555555 (and a type beyond an int) was converted to int, which
+  // UBSan reports; a mode flag is 0 or 1, the type an integer.
+  const std::string points = "point.begin\n0 0\n1 0.1\n2 0.3\n3 0.6\n4 1\npoint.end\n";
+  const auto inv = write_temp("inv.prw",
+                              "header.begin\n type = 1\n inversion = 1555555555\n"
+                              "header.end\n" +
+                                  points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(inv); }),
+             Contains("inv.prw:3") && Contains("inversion") && Contains("expected 0 or 1"));
+  const auto mir = write_temp("mir.prw", "mirror.y = 2\n" + points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(mir); }),
+             Contains("mir.prw:1") && Contains("mirror.y") && Contains("expected 0 or 1"));
+  const auto type = write_temp("type.prw", "type = 1.55e19\n" + points);
+  CHECK_THAT(message_of([&] { io::read_simpack_profile(type); }),
+             Contains("type.prw:1") && Contains("expected an integer"));
+}
+
+TEST_CASE("dr table: a row of separators only is blank, not a crash (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_dr_table: a line "," left no field, and the first field was read from an empty list.
+  const auto crash = write_temp("crash_dr.txt", std::string(",\n-\x8e\xcd\xdf\xd5\0#04\n", 12));
+  CHECK_THAT(message_of([&] { io::read_dr_table(crash); }), Contains("crash_dr.txt"));
+  const auto gaps = write_temp("gaps_dr.csv", "y,dr\n-0.01,-0.0004\n,\n0,0\n,,\n0.01,0.0004\n");
+  const io::DrTable t = io::read_dr_table(gaps);
+  REQUIRE(t.y.size() == 3);
+  CHECK(t.y[1] == 0.0);
+  CHECK(t.dr[2] == 0.0004);
+}
+
+TEST_CASE("dr table: the harmonic conicity of a table spanning 1e36 m ends (found by fuzzing)",
+          "[io][fuzz]") {
+  // fuzz_dr_table: the centre was bracketed in steps of A/8 across the whole table, which never
+  // ended for a y of -7.8e36 m; the steps are now at least 1/4096 of the range.
+  const std::string text(
+      "\x23\x01\x00\x7f\x89\x20\x79\x20\x84\x72\x0a\x2d\x30\x01\x00\x00\x18\x30\x30\x30\x34\x0a"
+      "\x2d\x30\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00"
+      "\x00\x00\x00\x00\x00\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\xff\xff\xff\x63\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37\x37"
+      "\x37\x37\x37\x37\x2e\x30\x30\x35\x20\x2d\x30\x2e\x30\x30\x30\x31\x0a\x30\x20\x30\x0a\x30"
+      "\x30\x35\x20\x30\x34\x0a",
+      226);
+  const io::DrTable t = io::read_dr_table(write_temp("wide_dr.txt", text));
+  REQUIRE(t.y.front() < -1e36);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    model::equivalent_conicity_harmonic(t.y, t.dr, 0.003);
+  } catch (const InputError&) {
+  }
+  // At most 4096 bracket steps and 200 bisections of a few table rows: milliseconds; the bound
+  // leaves room for a loaded machine and sanitizers.
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20.0);
 }
 
 TEST_CASE("Profile names and file kinds", "[io]") {
