@@ -83,8 +83,8 @@ TEST_CASE("paper: IRR-I on one rail excites the second bending mode at 200 km/h"
   INFO("line at V/lambda: left " << left1 << " -> " << left4 << " N, both " << both1 << " -> "
                                  << both4 << " N");
   // One rail: the antisymmetric mode near resonance multiplies the far wheel's lateral force
-  // (measured 18.8x: 2.9 N -> 54 N). Symmetric excitation: no antisymmetric response, Model IV's
-  // symmetric modes (f_b1 = 115 Hz, f_b3 = 342 Hz) are far from 222 Hz (measured 1.4x). The
+  // (measured 12x: 3.6 N -> 41 N). Symmetric excitation: no antisymmetric response, and Model
+  // IV's symmetric modes (f_b1 = 115 Hz, f_b3 = 342 Hz) are far from 222 Hz (measured 1.5x). The
   // thresholds (5x, 2x) separate the two by a wide margin, so they hold whatever the mesh or
   // contact refinements do to the amplitudes.
   CHECK(left4 > 5.0 * left1);
