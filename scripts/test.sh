@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
 # Builds railflex and runs the default test suite (slow tests excluded):
 #   1. release build (GCC), the default suite;
-#   2. with RAILFLEX_TEST_ASAN=1 only: the asan preset (GCC, AddressSanitizer +
-#      UndefinedBehaviorSanitizer), the same suite. Not yet in the default run: the suite under
-#      ASan has not passed (Eigen allocations shared with the non-sanitized libceres.a,
-#      docs/developing.md "Presets");
+#   2. the asan preset (GCC, AddressSanitizer + UndefinedBehaviorSanitizer), the same suite
+#      (RAILFLEX_TEST_ASAN=0 skips it);
 #   3. a short fuzz run: 10^4 executions of each libFuzzer target (clang 14, ASan + UBSan), when
 #      clang-14 and libFuzzer are installed (docs/fuzzing.md).
 # Installs any missing Debian package first. Usage: bash scripts/test.sh
@@ -25,7 +23,7 @@ echo "test.sh: release build and suite in $((SECONDS - start)) s"
 # ASan or UBSan report fails the test that hit it.
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-if [ "${RAILFLEX_TEST_ASAN:-0}" = 1 ]; then
+if [ "${RAILFLEX_TEST_ASAN:-1}" = 1 ]; then
   t=$SECONDS
   cmake --preset asan
   cmake --build --preset asan -j "$jobs"
