@@ -71,9 +71,14 @@ static void bench_case(const char* label, const char* file, double t_end, bool r
       1e3 * cpu / static_cast<double>(steps), 1e6 * span / static_cast<double>(steps));
   std::printf("  factorised matrix: order %ld, LU factors %ld non-zeros\n", b.linear_system_size,
               b.factor_nnz);
-  std::printf("  steps %ld, residuals %ld, Jacobians %ld, factorisations %ld, window moves %d\n",
-              steps, b.residual_evals - a.residual_evals, b.jacobian_evals - a.jacobian_evals,
-              b.linear_setups - a.linear_setups, moves);
+  std::printf(
+      "  steps %ld, residuals %ld, Jacobians %ld, factorisations %ld (with pivoting %ld), "
+      "Newton iterations %ld, convergence failures %ld, error-test failures %ld, window moves "
+      "%d\n",
+      steps, b.residual_evals - a.residual_evals, b.jacobian_evals - a.jacobian_evals,
+      b.linear_setups - a.linear_setups, b.pivoting_factorisations - a.pivoting_factorisations,
+      b.nonlinear_iters - a.nonlinear_iters, b.nonlinear_conv_fails - a.nonlinear_conv_fails,
+      b.error_test_fails - a.error_test_fails, moves);
   std::printf(
       "  whole run 0..%.3f s: steps %ld, residuals %ld, Jacobians %ld, factorisations %ld\n", b.t,
       b.steps, b.residual_evals, b.jacobian_evals, b.linear_setups);

@@ -439,6 +439,9 @@ void contact_keys(Table& t) {
   t.number("contact.rail_load_patch", "m", def(c.rail_load_patch), ge(0),
            "FE track: half-length of the Hertz line load of a wheel on its rail (at most 0.45 "
            "rail elements are used)");
+  t.number("contact.twist_rate_window", "rail elements", def(c.twist_rate_window), closed(0, 0.45),
+           "FE track: half-width over which the loaded element's torsion rate is averaged "
+           "through a node (docs/track.md, \"Twist-rate window\"; below the patch: the patch)");
   t.number("contact.youngs_modulus", "Pa", def(c.youngs_modulus), gt(0),
            "Young's modulus of wheel and rail steel");
   t.number("contact.poisson_ratio", "1", def(c.poisson_ratio), open(0, 0.5),

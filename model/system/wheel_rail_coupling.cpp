@@ -85,7 +85,8 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
   out.load.setZero();
   const double* rl = y.data() + layout_.rail_load(wheel);
   for (int i = 0; i < kRailLoadSize; ++i) out.load(i + 1) = rl[i] / load_scale_(i + 1);
-  track_->load_compliance(p, out.compliance);
+  track_->load_compliance(p, out.compliance,
+                          cfg_.contact.twist_rate_window * track_->layout().element_length());
   for (int r = 1; r < 6; ++r)
     for (int c = 1; c < 6; ++c) {
       pose[r] += out.compliance.c(r, c) * out.load(c);

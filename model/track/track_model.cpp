@@ -213,6 +213,25 @@ namespace {
 // 3-point Gauss-Legendre on [-1, 1].
 constexpr double kGaussX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
 constexpr double kGaussW[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+
+// The average of a point quantity f(a) (a: the place in its element, 0..le) over
+// [x - eps, x + eps] with the parabolic weight 3/(4 eps) (1 - s^2/eps^2) of a Hertz line load:
+// 3-point Gauss on each side of a node inside the window (exact for f of degree 3 there), the
+// part beyond a node in the next element. Calls add(a, weight) per Gauss point.
+template <class Add>
+void hertz_average(double x, double eps, double le, Add&& add) {
+  const int near = static_cast<int>(std::lround(x / le));
+  const bool straddle = std::abs(x - near * le) < eps;
+  const double cuts[3] = {x - eps, straddle ? near * le : x + eps, x + eps};
+  for (int piece = 0; piece < (straddle ? 2 : 1); ++piece) {
+    const double a = cuts[piece], b = cuts[piece + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    const double e0 = std::floor(mid / le) * le;
+    for (int g = 0; g < 3; ++g) {
+      const double xg = mid + half * kGaussX[g], sg = (xg - x) / eps;
+      add(std::clamp(xg - e0, 0.0, le), kGaussW[g] * half * 0.75 / eps * (1.0 - sg * sg));
+    }
+  }
+}
 }  // namespace
 
 void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p) const noexcept {
@@ -301,13 +320,16 @@ bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset,
   return true;
 }
 
-void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const noexcept {
+void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out,
+                                 double twist_window) const noexcept {
   const double le = layout_.element_length();
   out.c.setZero();
   out.rate.setZero();
   // Bending planes: element DOFs (w, theta) -> pose rows. Vertical: (w, pitch = -theta_z),
   // lateral: (v, yaw = theta_y); the wrench enters the element DOFs by the same map
   // transposed (add_load), so the pose compliance is P g P^T.
+  const double window = std::min(twist_window, 0.45 * le);
+  const bool own_twist_window = window > p.patch;
   auto add_at = [&](double a, double weight) {
     auto plane = [&](const BeamPlane& bp, int rw, int rt, double sign) {
       const ElementBubble b = bending_bubble(bp, le, a);
@@ -323,23 +345,23 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
     plane(m_->lateral, 1, 5, 1.0);
     const TorsionBubble t = torsion_bubble(m_->gj, le, a);
     out.c(3, 3) += weight * t.g;
-    out.rate(3, 3) += weight * t.rate;
+    if (!own_twist_window) out.rate(3, 3) += weight * t.rate;
   };
   const double x = (p.element + p.xi) * le, eps = p.patch;
-  if (eps == 0.0) return add_at(p.xi * le, 1.0);
-  // A patch load: the point quantities averaged with the patch's line load (the elements
-  // alike, so a part beyond a node is the next element's), as the interpolation above.
-  const int near = static_cast<int>(std::lround(x / le));
-  const bool straddle = std::abs(x - near * le) < eps;
-  const double cuts[3] = {x - eps, straddle ? near * le : x + eps, x + eps};
-  for (int piece = 0; piece < (straddle ? 2 : 1); ++piece) {
-    const double a = cuts[piece], b = cuts[piece + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    const double e0 = std::floor(mid / le) * le;
-    for (int g = 0; g < 3; ++g) {
-      const double xg = mid + half * kGaussX[g], sg = (xg - x) / eps;
-      add_at(std::clamp(xg - e0, 0.0, le), kGaussW[g] * half * 0.75 / eps * (1.0 - sg * sg));
-    }
+  if (eps == 0.0) {
+    add_at(p.xi * le, 1.0);
+  } else {
+    // A patch load: the point quantities averaged with the patch's line load (the elements
+    // alike, so a part beyond a node is the next element's), as the interpolation above.
+    hertz_average(x, eps, le, add_at);
   }
+  // The torsion rate (b - a) / (2 GJ l) jumps by 1/GJ at every node (the linear twist of the
+  // element cannot follow a moving torque's kink): averaged over its own, wider window with
+  // the same weight it ramps smoothly through the node (docs/track.md, "Twist-rate window").
+  if (own_twist_window)
+    hertz_average(x, window, le, [&](double a, double weight) {
+      out.rate(3, 3) += weight * torsion_bubble(m_->gj, le, a).rate;
+    });
 }
 
 const Vector6d& TrackModel::load_compliance_scale() const { return m_->compliance_scale; }

@@ -598,3 +598,52 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE("track: the twist-rate window ramps the torsion rate smoothly through a node",
+          "[track][moving-load]") {
+  // The point torsion rate of a linear torsion element, r(a) = (l - 2a) / (2 GJ l) with a the
+  // load's place in its element, jumps from -1/(2GJ) to +1/(2GJ) at each node. Averaged over
+  // [x - d, x + d] with the weight w(s) = 3/(4d) (1 - s^2/d^2), around a node at 0 (|x| < d):
+  //   r_d(x) = -x / (GJ l) + (1 / (2 GJ)) (3/2 x/d - 1/2 (x/d)^3),
+  // since the mean of sign(x + s) under w is 1 - 2 W(-x), W(u) = 1/2 + 3u/(4d) - u^3/(4d^3).
+  // Away from the nodes (|x - node| >= d) the average of the linear r is r itself.
+  const TrackParams params = preset({"sleeper.count=30", "ends.damping_zone_length=2"});
+  const TrackModel t(params);
+  const double le = t.layout().element_length();
+  const double gj = params.rail.youngs_modulus / (2.0 * (1.0 + params.rail.poisson_ratio)) *
+                    params.rail.torsion_constant;
+  const double node = 45 * le;  // an interior rail node
+  for (const double d_over_le : {0.05, 0.1, 0.3}) {
+    const double d = d_over_le * le;
+    for (const double u : {-0.9, -0.5, -0.1, 0.0, 0.2, 0.7, 1.5, 2.0}) {
+      const double x = u * d;  // relative to the node
+      RailPoint p;
+      REQUIRE(t.rail_point(Rail::left, node + x, p, 0, 0.005));
+      LoadCompliance lc;
+      t.load_compliance(p, lc, d);
+      double expected;
+      if (std::abs(u) < 1.0) {
+        expected = -x / (gj * le) + 0.5 / gj * (1.5 * u - 0.5 * u * u * u);
+      } else {
+        const double a = x > 0 ? x : le + x;  // place in its element
+        expected = (le - 2.0 * a) / (2.0 * gj * le);
+      }
+      INFO("d = " << d << " m, x - node = " << x << " m");
+      // 1e-12 of the jump 1/GJ: Gauss quadrature is exact for these cubic integrands.
+      CHECK_THAT(lc.rate(3, 3), WithinAbs(expected, 1e-12 / gj));
+    }
+  }
+  // The window leaves the compliance itself and the bending rates as the patch gives them.
+  RailPoint p;
+  REQUIRE(t.rail_point(Rail::left, node + 0.003, p, 0, 0.005));
+  LoadCompliance patch_only, windowed;
+  t.load_compliance(p, patch_only);
+  t.load_compliance(p, windowed, 0.02);
+  CHECK((windowed.c - patch_only.c).cwiseAbs().maxCoeff() == 0.0);
+  windowed.rate(3, 3) = patch_only.rate(3, 3);
+  CHECK((windowed.rate - patch_only.rate).cwiseAbs().maxCoeff() == 0.0);
+  // A window no wider than the patch is the patch average.
+  LoadCompliance narrow;
+  t.load_compliance(p, narrow, 0.004);
+  CHECK(narrow.rate(3, 3) == patch_only.rate(3, 3));
+}
