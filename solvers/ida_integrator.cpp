@@ -338,6 +338,18 @@ class IdaStepper final : public sundials::SundialsStepper {
     if (d_.hooks) d_.hooks->reinitialise(mem_->get(), t);
     check(IDAReInit(mem_->get(), t, y_, yp_), "IDAReInit");
     check(IDASetStopTime(mem_->get(), t_end), "IDASetStopTime");
+    check(IDASetInitStep(mem_->get(), o_.initial_step > 0 ? o_.initial_step : 0.0),
+          "IDASetInitStep");
+  }
+  // A restart from a consistent state: IDA starts again at order 1, so its first step is a
+  // fraction of the last one (measured on the paper's sleeper case, docs/track-window.md).
+  void restart(double t, double t_end) override {
+    double h = 0.0;
+    if (IDAGetLastStep(mem_->get(), &h) != IDA_SUCCESS) h = 0.0;
+    reinitialise(t, t_end);
+    // Half the last step: 6 828 steps in 0.3 s against 7 256 with IDA's own estimate and
+    // 6 894 with the whole step (the paper's Model IV sleeper case).
+    if (h > 0.0) check(IDASetInitStep(mem_->get(), 0.5 * h), "IDASetInitStep");
   }
 
   sundials::Counters counters() const override {

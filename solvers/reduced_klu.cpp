@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -34,9 +36,11 @@ struct ReducedKlu::Impl {
   // R[scaled_dst] += J[scaled_src] / cj (the q columns, row scaled_row of R, column scaled_col).
   std::vector<Index> direct_src, direct_dst, scaled_src, scaled_dst, scaled_row, scaled_col;
   // The q-column entries again, by row of R (in their CSC order within a row), for the
-  // right-hand side correction of the solve: rows q_row_ptr, q columns q_col, the values of J
-  // there (copied at setup: J does not change between a setup and its solves).
-  std::vector<Index> q_row_ptr, q_col, q_src;
+  // right-hand side correction of the solve: rows q_row_ptr, q columns q_col (32-bit: half
+  // the index traffic of the solve's one pass), the values of J there divided by cj (set at
+  // setup: J does not change between a setup and its solves).
+  std::vector<Index> q_row_ptr, q_src;
+  std::vector<std::int32_t> q_col;
   std::vector<double> q_val;
   std::vector<Index> diag_k, minus_k;  // positions of (i, i) and (i, m + i), i < m
   double inv_cj = 0.0;                 // 1 / cj of the last setup
@@ -84,7 +88,7 @@ struct ReducedKlu::Impl {
     for (std::size_t k = 0; k < direct_src.size(); ++k) r_val[direct_dst[k]] += a[direct_src[k]];
     for (std::size_t k = 0; k < scaled_src.size(); ++k)
       r_val[scaled_dst[k]] += a[scaled_src[k]] * inv_cj;
-    for (std::size_t k = 0; k < q_src.size(); ++k) q_val[k] = a[q_src[k]];
+    for (std::size_t k = 0; k < q_src.size(); ++k) q_val[k] = a[q_src[k]] * inv_cj;
     return factorise(cj);
   }
 
@@ -95,14 +99,16 @@ struct ReducedKlu::Impl {
     double* x = N_VGetArrayPointer(x_vec);
     std::copy_n(b, m, bq.data());
     std::copy_n(b + m, nr, rb.data());
-    // rb -= (J_vq / cj) b_q, row by row (each row's terms in the same order as column by
-    // column: the same floating-point result, one pass over contiguous arrays).
+    // rb -= (J_vq / cj) b_q, row by row (each row's terms in the order of its columns), one
+    // pass over contiguous arrays.
+    const double* qv = q_val.data();
+    const std::int32_t* qc = q_col.data();
+    const double* bqd = bq.data();
     for (Index r = 0; r < nr; ++r) {
       double acc = rb[static_cast<std::size_t>(r)];
-      for (Index k = q_row_ptr[static_cast<std::size_t>(r)];
-           k < q_row_ptr[static_cast<std::size_t>(r) + 1]; ++k)
-        acc -= q_val[static_cast<std::size_t>(k)] *
-               bq[static_cast<std::size_t>(q_col[static_cast<std::size_t>(k)])] * inv_cj;
+      const Index end = q_row_ptr[static_cast<std::size_t>(r) + 1];
+      for (Index k = q_row_ptr[static_cast<std::size_t>(r)]; k < end; ++k)
+        acc -= qv[k] * bqd[qc[k]];
       rb[static_cast<std::size_t>(r)] = acc;
     }
     if (!klu_l_solve(symbolic, numeric, nr, 1, rb.data(), &common)) return SUNLS_PACKAGE_FAIL_REC;
@@ -136,6 +142,8 @@ ReducedKlu::ReducedKlu(SUNContext ctx, std::size_t n, std::size_t m, CallbackGua
     : impl_(new Impl) {
   if (m == 0 || 2 * m > n)
     throw std::invalid_argument("ReducedKlu: need 0 < 2 m <= n (layout y = [q, v, s])");
+  if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw std::invalid_argument("ReducedKlu: more than 2^31 - 1 positions");
   auto& d = *impl_;
   if (guard) d.guard = guard;
   d.n = static_cast<Index>(n);
@@ -236,7 +244,7 @@ void ReducedKlu::set_pattern(const model::SparsityPattern& p) {
     std::vector<Index> next(d.q_row_ptr.begin(), d.q_row_ptr.end() - 1);
     for (std::size_t k = 0; k < d.scaled_src.size(); ++k) {
       const auto at = static_cast<std::size_t>(next[static_cast<std::size_t>(d.scaled_row[k])]++);
-      d.q_col[at] = d.scaled_col[k], d.q_src[at] = d.scaled_src[k];
+      d.q_col[at] = static_cast<std::int32_t>(d.scaled_col[k]), d.q_src[at] = d.scaled_src[k];
     }
   }
   d.q_val.assign(d.q_src.size(), 0.0);

@@ -206,6 +206,10 @@ class SolveLoop {
     result_.events.push_back(ev);
     if (ev.action == model::EventAction::Stop) return false;
     if (ev.action == model::EventAction::Reinitialise) reinitialise();
+    if (ev.action == model::EventAction::Restart) {
+      base_ += stepper_.counters();
+      stepper_.restart(t_, request_.t_end);
+    }
     return true;
   }
   void reinitialise() {

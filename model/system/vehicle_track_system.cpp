@@ -301,14 +301,20 @@ bool VehicleTrackSystem::do_roots(double t, std::span<const double> y, std::span
 EventAction VehicleTrackSystem::do_handle_event(double t, std::span<double> y, std::span<double> yp,
                                                 std::span<const int> direction) {
   Impl& s = *impl_;
-  bool changed = false;
-  if (direction[Impl::kShiftRoot] != 0) s.shift_track(y, yp), changed = true;
+  // A window shift moves the track state by whole bays: away from the window's ends it is an
+  // exact translation (the same residual; the contact parameters s and rail loads r keep their
+  // meaning), and the bays entering ahead start at rest, where the field ahead of the vehicle
+  // has decayed. So (y, y') stay consistent and IDA restarts from them without IDACalcIC
+  // (docs/track-window.md).
+  bool shifted = false, switched = false;
+  if (direction[Impl::kShiftRoot] != 0) s.shift_track(y, yp), shifted = true;
   // Contact switches; root 0 (loss / regain of point 0) changes nothing in the DAE.
   const auto contact = direction.first(static_cast<std::size_t>(Impl::kShiftRoot));
   bool relevant = false;
   for (std::size_t i = kWheels; i < contact.size(); ++i) relevant |= contact[i] != 0;
-  if (relevant && s.active.classify(t, y, contact)) s.pattern.sync(s.active), changed = true;
-  return changed ? EventAction::Reinitialise : EventAction::Continue;
+  if (relevant && s.active.classify(t, y, contact)) s.pattern.sync(s.active), switched = true;
+  if (switched) return EventAction::Reinitialise;
+  return shifted ? EventAction::Restart : EventAction::Continue;
 }
 
 void VehicleTrackSystem::do_step_completed(double t, std::span<const double> y,

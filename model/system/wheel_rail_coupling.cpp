@@ -46,25 +46,36 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
                                          RailUnderWheel& out) const {
   const int side = wheel_side(wheel);
   const double x = wheelset_x(wheel_wheelset(wheel), t);
-  RailPose& rail = out.pose;
-  rail = RailPose{};
-  if (cfg_.irregularity) {
-    const RailOffsets o = cfg_.irregularity->at(x);
-    rail.lateral = o.y[static_cast<std::size_t>(side)];
-    rail.vertical = o.z[static_cast<std::size_t>(side)];
-    rail.lateral_slope = o.dy_dx[static_cast<std::size_t>(side)];
-    rail.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
+  PlaceCache& place = place_cache_[static_cast<std::size_t>(wheel)];
+  if (!(place.x == x && place.origin == window_.origin())) {
+    place.x = x;
+    place.origin = window_.origin();
+    place.irregularity = RailPose{};
+    if (cfg_.irregularity) {
+      const RailOffsets o = cfg_.irregularity->at(x);
+      place.irregularity.lateral = o.y[static_cast<std::size_t>(side)];
+      place.irregularity.vertical = o.z[static_cast<std::size_t>(side)];
+      place.irregularity.lateral_slope = o.dy_dx[static_cast<std::size_t>(side)];
+      place.irregularity.vertical_slope = o.dz_dx[static_cast<std::size_t>(side)];
+    }
+    place.on_rail =
+        !track_ || track_->rail_point(side ? Rail::right : Rail::left, x - window_.origin(),
+                                      place.point, layout_.t0, cfg_.contact.rail_load_patch);
+    if (track_ && place.on_rail)
+      track_->load_compliance(place.point, place.compliance,
+                              cfg_.contact.twist_rate_window * track_->layout().element_length());
   }
+  RailPose& rail = out.pose;
+  rail = place.irregularity;
   const double sg = side ? 1.0 : -1.0;
   if (!track_) {
     out.velocity.setZero();
     out.axis = Vec3(0.0, sg * pair(wheel).rail_y + rail.lateral, rail.vertical);
     return true;
   }
+  if (!place.on_rail) return false;
   RailPoint& p = out.point;
-  if (!track_->rail_point(side ? Rail::right : Rail::left, x - window_.origin(), p, layout_.t0,
-                          cfg_.contact.rail_load_patch))
-    return false;
+  p = place.point;
   // Section pose (v, w, roll, pitch, yaw) = h q and its velocity h q' at x
   // (model/track/track_model.hpp), plus the loaded element's own deflection C W under the
   // wheel's rail load W (the rail-load unknowns) and its material rate V rate W (a load
@@ -85,8 +96,7 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
   out.load.setZero();
   const double* rl = y.data() + layout_.rail_load(wheel);
   for (int i = 0; i < kRailLoadSize; ++i) out.load(i + 1) = rl[i] / load_scale_(i + 1);
-  track_->load_compliance(p, out.compliance,
-                          cfg_.contact.twist_rate_window * track_->layout().element_length());
+  out.compliance = place.compliance;
   for (int r = 1; r < 6; ++r)
     for (int c = 1; c < 6; ++c) {
       pose[r] += out.compliance.c(r, c) * out.load(c);

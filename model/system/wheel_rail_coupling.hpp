@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 
@@ -133,6 +134,17 @@ class WheelRailCoupling {
   RailAxis axis_;
   Vector6d load_scale_ = Vector6d::Ones();
   double spin_radius_ = 0;
+  // What depends on the wheel's place alone (the irregularity, and on the FE track its
+  // interpolation and the loaded element's compliance), kept per wheel for the last place:
+  // the Newton iterations and the Jacobian's columns at one t all read it.
+  struct PlaceCache {
+    double x = std::numeric_limits<double>::quiet_NaN(), origin = 0.0;
+    bool on_rail = false;
+    RailPose irregularity;
+    RailPoint point;
+    LoadCompliance compliance;
+  };
+  mutable std::array<PlaceCache, kWheels> place_cache_{};
 };
 
 }  // namespace railflex::model

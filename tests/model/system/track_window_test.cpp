@@ -66,6 +66,15 @@ double relative_difference(const Forces& a, const Forces& b, const std::vector<d
   return d / (hi - lo);
 }
 
+// The Manchester vehicle at 300 km/h on a moving window with 4 m margins, 2 bays per shift.
+model::SystemConfig small_window() {
+  model::SystemConfig cfg = test::fe_track_config(40, 83.333, 4.0);
+  cfg.track.window = model::TrackWindow::kMoving;
+  cfg.track.window_shift_bays = 2;
+  cfg.track.window_ahead = cfg.track.window_behind = 4.0;
+  return cfg;
+}
+
 }  // namespace
 
 TEST_CASE("moving track window: the first wheel's forces follow a long fixed track",
@@ -101,12 +110,80 @@ TEST_CASE("moving track window: the first wheel's forces follow a long fixed tra
   CHECK(relative_difference(a, b, &Forces::lateral, 0.01) < 0.01);
 }
 
+TEST_CASE(
+    "moving track window: a shift keeps the state consistent, so IDA restarts without IDACalcIC",
+    "[system][fe][window]") {
+  // Mid-run state (20 ms at 300 km/h, the vehicle running in from its static start) before a
+  // shift, and the shifted one: away from the window's end zones F(t, y, y') stays as small as
+  // IDA left it, since the shift translates the track state by whole bays (periodic M, C, K).
+  const model::SystemConfig cfg = small_window();
+  model::VehicleTrackSystem sys(cfg);
+  solvers::IdaIntegrator ida(test::coupled_ida_options(sys, 1e-6, 1e-9));
+  const std::size_t n = sys.size();
+  std::vector<double> y(n), yp(n), r(n);
+  solvers::SolveRequest req;
+  req.t_end = 0.02;
+  req.output_times = {0.02};
+  req.observer = [&](double, std::span<const double> yy, std::span<const double> yyp) {
+    std::copy(yy.begin(), yy.end(), y.begin());
+    std::copy(yyp.begin(), yyp.end(), yp.begin());
+    return true;
+  };
+  REQUIRE(ida.solve(sys, req).stats.t >= 0.02);
+  auto force_residual = [&] {
+    REQUIRE(sys.residual(0.02, y, yp, r));
+    double m = 0;
+    for (int i = 0; i < sys.num_q(); ++i) m = std::max(m, std::abs(r[sys.num_q() + i]));
+    return m;
+  };
+  const double before = force_residual();
+  const std::vector<double> r_before = r;
+  std::vector<int> direction(sys.num_roots(), 0);
+  direction.back() = 1;  // the window's shift root (after the contact roots)
+  CHECK(sys.handle_event(0.02, y, yp, direction) == model::EventAction::Restart);
+  const double after = force_residual();
+  const double load =
+      0.125 *
+      (cfg.vehicle.carbody.mass + 2 * cfg.vehicle.bogie.mass + 4 * cfg.vehicle.wheelset.mass) *
+      cfg.vehicle.gravity;
+  // The residual the shift leaves lies in the window's end zones only: their graded dashpots
+  // meet shifted velocities (behind), the bays entering at rest meet the field left ahead.
+  const model::TrackLayout& tl = sys.track()->layout();
+  const double zone = cfg.track.window_end_zone, len = tl.rail_length();
+  double interior = 0;
+  for (int node = 0; node < tl.rail_node_count(); ++node) {
+    const double x = node * tl.element_length();
+    if (x < zone + 0.6 || x > len - zone - 0.6) continue;  // a bay's margin: sleepers' reach
+    for (model::Rail rail : {model::Rail::left, model::Rail::right})
+      for (int d = 0; d < model::kRailNodeDofs; ++d) {
+        const auto row =
+            static_cast<std::size_t>(sys.num_q() + sys.track_offset() +
+                                     tl.rail_dof(rail, node, static_cast<model::RailDof>(d)));
+        interior = std::max(interior, std::abs(r[row]));
+      }
+  }
+  INFO("max |F_v| before the shift " << before << " N, after " << after
+                                     << " N, after outside "
+                                        "the end zones "
+                                     << interior << " N");
+  // Outside the end zones the shift is exact: no more than IDA's own residual.
+  CHECK(interior <= before);
+  // In them, 1e-3 of a wheel load (measured 3.8e-4, 23 N at the front zone's junction with the
+  // bays entering at rest): IDA's first Newton iteration after the restart absorbs it, and the
+  // forces follow the fixed track through the shifts (test above).
+  CHECK(after < 1e-3 * load);
+  // The contact equations g(q, s) = 0 and the rail-load equations see the same rail under
+  // each wheel: their residuals do not change (1e-12 m: round-off of x - origin in the place
+  // within the element).
+  double dg = 0;
+  for (std::size_t i = 2 * static_cast<std::size_t>(sys.num_q()); i < n; ++i)
+    dg = std::max(dg, std::abs(r[i] - r_before[i]));
+  CHECK(dg < 1e-12);
+}
+
 TEST_CASE("moving track window: static load, rest residual and Jacobian as on the fixed track",
           "[system][fe][window]") {
-  model::SystemConfig cfg = test::fe_track_config(40, 83.333, 4.0);
-  cfg.track.window = model::TrackWindow::kMoving;
-  cfg.track.window_shift_bays = 2;
-  cfg.track.window_ahead = cfg.track.window_behind = 4.0;
+  const model::SystemConfig cfg = small_window();
   model::VehicleTrackSystem sys(cfg);
   const std::size_t n = sys.size();
   std::vector<double> y(n), yp(n), r(n);
