@@ -1,5 +1,7 @@
 #include "model/system/linear_assembly.hpp"
 
+#include <algorithm>
+
 #include "model/track/track_model.hpp"
 #include "model/vehicle/vehicle.hpp"
 
@@ -71,6 +73,46 @@ LinearParts assemble_linear_parts(const Vehicle& vehicle, const StateLayout& l,
   add_linear(p.stiffness, 0, false), add_linear(p.damping, l.nq, false),
       add_linear(p.mass, l.nq, true);
   return p;
+}
+
+LinearRows::LinearRows(const LinearParts& parts) {
+  using RowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  const RowMajor m(parts.mass), c(parts.damping), k(parts.stiffness);
+  const auto n = static_cast<int>(m.rows());
+  row_ptr_.assign(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<std::pair<int, Entry>> row;
+  for (int i = 0; i < n; ++i) {
+    row.clear();
+    auto add = [&](const RowMajor& a, double Entry::*field) {
+      for (RowMajor::InnerIterator it(a, i); it; ++it) {
+        auto at = std::find_if(row.begin(), row.end(),
+                               [&](const auto& e) { return e.first == it.index(); });
+        if (at == row.end()) at = row.insert(row.end(), {static_cast<int>(it.index()), {0, 0, 0}});
+        at->second.*field += it.value();
+      }
+    };
+    add(m, &Entry::m), add(c, &Entry::c), add(k, &Entry::k);
+    std::sort(row.begin(), row.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [j, e] : row) col_.push_back(j), val_.push_back(e);
+    row_ptr_[static_cast<std::size_t>(i) + 1] = static_cast<int>(col_.size());
+  }
+}
+
+void LinearRows::apply(const double* vp, const double* v, const double* q,
+                       double* out) const noexcept {
+  const auto n = static_cast<int>(row_ptr_.size()) - 1;
+  const std::int32_t* col = col_.data();
+  const Entry* val = val_.data();
+  for (int i = 0; i < n; ++i) {
+    double acc = 0.0;
+    for (int p = row_ptr_[static_cast<std::size_t>(i)];
+         p < row_ptr_[static_cast<std::size_t>(i) + 1]; ++p) {
+      const int j = col[p];
+      acc += val[p].m * vp[j] + val[p].c * v[j] + val[p].k * q[j];
+    }
+    out[i] = acc;
+  }
 }
 
 }  // namespace railflex::model

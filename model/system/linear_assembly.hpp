@@ -13,6 +13,7 @@
 // q-rows (cj I | -I), v-rows (K | C + cj M).
 
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <vector>
 
 #include "model/dae/sparsity.hpp"
@@ -34,6 +35,24 @@ struct LinearParts {
   // Wheelset end of each primary element (rigid map plus bearing modal columns), in the
   // order of Vehicle::axle_boxes(): the axle-box motion, for the acceleration channels.
   std::vector<PointMap> axle_box_maps;
+};
+
+// M v' + C v + K q in one pass: the union of the three row patterns, one column index and the
+// three values per entry, so the residual reads each index once (the three row-major
+// products took about half of a residual on the paper's FE cases).
+class LinearRows {
+ public:
+  explicit LinearRows(const LinearParts& parts);
+  // out_i = sum_j M_ij vp_j + C_ij v_j + K_ij q_j, for the nq rows. Allocation-free.
+  void apply(const double* vp, const double* v, const double* q, double* out) const noexcept;
+
+ private:
+  struct Entry {
+    double m, c, k;
+  };
+  std::vector<int> row_ptr_;
+  std::vector<std::int32_t> col_;
+  std::vector<Entry> val_;
 };
 
 LinearParts assemble_linear_parts(const Vehicle& vehicle, const StateLayout& layout,

@@ -69,7 +69,7 @@ struct VehicleTrackSystem::Impl {
   int static_iterations = 0;
   double static_residual = 0;
   // M, C, K by rows for the residual's one pass (linear parts in the residual below).
-  Eigen::SparseMatrix<double, Eigen::RowMajor> mass_rows, damping_rows, stiffness_rows;
+  LinearRows linear_rows;
   // Scratch (allocated once).
   ContactEvaluation eval;
   ContactJacobianScratch jac_scratch;
@@ -88,9 +88,7 @@ struct VehicleTrackSystem::Impl {
         pattern(layout, linear.jacobian, track.get(), cfg.track.window_half_elements,
                 cfg.contact.reserve_frozen_points),
         outputs(layout, coupling, active, linear, vehicle),
-        mass_rows(linear.mass),
-        damping_rows(linear.damping),
-        stiffness_rows(linear.stiffness),
+        linear_rows(linear),
         eval(static_cast<int>(layout.force_rows[0].size())),
         jac_scratch(layout) {
     if (track) {
@@ -137,16 +135,8 @@ bool VehicleTrackSystem::Impl::residual(double t, std::span<const double> y,
   rq = qp - v;
   // Dynamics: M v' + C v + K q - f_g - f_e - f_c = 0 (Zhong et al. 2016 eq. 1;
   // docs/coupled-model.md).
-  // One pass over the rows of M, C and K, each row's products added in the order of its
-  // columns (the result of M v' + C v + K q as three column-wise products, to the bit).
-  using RowIt = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
-  for (int i = 0; i < nq; ++i) {
-    double acc = 0.0;
-    for (RowIt it(mass_rows, i); it; ++it) acc += it.value() * vp(it.index());
-    for (RowIt it(damping_rows, i); it; ++it) acc += it.value() * v(it.index());
-    for (RowIt it(stiffness_rows, i); it; ++it) acc += it.value() * q(it.index());
-    rv(i) = acc;
-  }
+  // One pass over the union of the rows of M, C and K (LinearRows).
+  linear_rows.apply(vp.data(), v.data(), q.data(), rv.data());
   rv -= linear.gravity;
   if (with_external) rv -= linear.external;
   // Contact: f_c on the wheelset DOFs, modes and rail DOFs; g(t, q, s) = 0 for the active

@@ -1,6 +1,7 @@
 // `railflex reference` on the rigid example case (a tolerance ladder; the discretisation
 // ladders are checked on problems with known solutions in tests/study/reference_test.cpp).
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -52,8 +53,8 @@ TEST_CASE("railflex reference: a converged tolerance ladder with its error bars"
   fs::remove_all(cmp);
   const auto c = run_cli("compare " + kCase +
                          " --t-end 0.08 --transient 0.04 --solvers ida --tolerances 1e-4,1e-9"
-                         " --reference " + (out / "reference.json").string() + " --out " +
-                         cmp.string());
+                         " --reference " +
+                         (out / "reference.json").string() + " --out " + cmp.string());
   INFO(c.out << c.err);
   REQUIRE(c.code == 0);
   CHECK_THAT(c.out, Contains("its error bar"));
@@ -102,5 +103,67 @@ TEST_CASE("railflex reference: bad options exit 2 before any run", "[cli][refere
     INFO(opt << ": " << r.err);
     CHECK(r.code == 2);
     CHECK_FALSE(fs::exists(out / "reference.json"));
+  }
+}
+
+TEST_CASE(
+    "railflex reference: compare against the shipped reference gives the table a fresh "
+    "reference gives",
+    "[.][slow][cli][reference]") {
+  // cases/references/sleeper-300-model1 recomputed with its documented command
+  // (scripts/make-references.sh, about 10 CPU min), then two IDA settings compared against the
+  // shipped and the fresh reference. The fresh reference must agree with the shipped one within
+  // the shipped error bar (a changed model shows here: regenerate), and each setting's error
+  // against the two may differ by no more than the two references differ (triangle inequality:
+  // | |x - a| - |x - b| | <= |a - b| for the RMS over the window).
+  const std::string root = RAILFLEX_SOURCE_DIR;
+  const std::string case_file = root + "/cases/paper/sleeper-300-model1.toml";
+  const fs::path shipped = fs::path(root) / "cases/references/sleeper-300-model1";
+  const fs::path fresh = cli_scratch_dir() / "reference_fresh";
+  fs::remove_all(fresh);
+  const auto r =
+      run_cli("reference " + case_file +
+              " --t-end 0.3 --transient 0.2 --tolerances 1e-6,1e-7,1e-8 --out " + fresh.string());
+  INFO(r.out << r.err);
+  REQUIRE((r.code == 0 || r.code == 4));  // 4: not converged in the rail mesh, as shipped
+  const auto a = railflex::study::read_reference(shipped / "reference.json");
+  const auto b = railflex::study::read_reference(fresh / "reference.json");
+  REQUIRE(a.samples.t.size() == b.samples.t.size());
+  REQUIRE(a.samples.channels == b.samples.channels);
+  std::vector<double> diff_rms(a.samples.channels.size(), 0.0);
+  for (std::size_t c = 0; c < a.samples.channels.size(); ++c) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < a.samples.t.size(); ++k) {
+      const double d = a.samples.values[c][k] - b.samples.values[c][k];
+      s += d * d;
+    }
+    diff_rms[c] = std::sqrt(s / static_cast<double>(a.samples.t.size()));
+    INFO(a.samples.channels[c] << ": shipped - fresh " << diff_rms[c] << ", shipped bar "
+                               << a.errors[c].total_rms);
+    CHECK(diff_rms[c] <= a.errors[c].total_rms);
+  }
+  for (std::size_t c = 0; c < 2; ++c) {  // the wheel's normal and lateral force
+    std::vector<std::vector<std::string>> table[2];
+    for (int k = 0; k < 2; ++k) {
+      const fs::path out = cli_scratch_dir() / ("reference_cmp_" + std::to_string(k));
+      fs::remove_all(out);
+      const auto cmp = run_cli("compare " + case_file + " --t-end 0.3 --transient 0.2" +
+                               " --solvers ida --tolerances 1e-5,1e-6 --channel " +
+                               a.samples.channels[c] + " --no-resume --reference " +
+                               (k == 0 ? shipped : fresh).string() + " --out " + out.string());
+      INFO(cmp.out << cmp.err);
+      REQUIRE(cmp.code == 0);
+      table[k] = railflex::testing::read_csv(out / "compare.csv");
+    }
+    REQUIRE(table[0].size() == 3);
+    REQUIRE(table[1].size() == 3);
+    for (std::size_t row = 1; row < 3; ++row) {
+      const double e_shipped = std::stod(table[0][row][10]);
+      const double e_fresh = std::stod(table[1][row][10]);
+      INFO(a.samples.channels[c] << " rtol " << table[0][row][1] << ": against the shipped "
+                                 << e_shipped << ", the fresh " << e_fresh);
+      // 1e-6 relative: the %.6e of compare.csv.
+      CHECK(std::abs(e_shipped - e_fresh) <= diff_rms[c] + 1e-6 * e_shipped);
+    }
   }
 }

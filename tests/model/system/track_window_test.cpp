@@ -150,10 +150,13 @@ TEST_CASE(
   // meet shifted velocities (behind), the bays entering at rest meet the field left ahead.
   const model::TrackLayout& tl = sys.track()->layout();
   const double zone = cfg.track.window_end_zone, len = tl.rail_length();
+  const double bay = cfg.track.params.sleeper_spacing, shift = 2 * bay;
   double interior = 0;
   for (int node = 0; node < tl.rail_node_count(); ++node) {
+    // Rows whose state came from outside the front zone (x + shift before the shift), with a
+    // bay's margin for the couplings.
     const double x = node * tl.element_length();
-    if (x < zone + 0.6 || x > len - zone - 0.6) continue;  // a bay's margin: sleepers' reach
+    if (x < zone + bay || x > len - zone - shift - bay) continue;
     for (model::Rail rail : {model::Rail::left, model::Rail::right})
       for (int d = 0; d < model::kRailNodeDofs; ++d) {
         const auto row =
