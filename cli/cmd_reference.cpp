@@ -115,8 +115,10 @@ int run_reference(const Options& o) {
   }
   const auto ref = study::compute_reference_solution(
       o.case_file, set, plan, c.run.t_end, [](const std::string& ladder, const study::LevelRun& r) {
-        std::cerr << fmt::format("reference: {}: {} {} ({} steps, {:.1f} CPU s){}\n", ladder,
-                                 r.label, r.ok ? "ok" : "FAILED", r.steps, r.cpu_s,
+        std::cerr << fmt::format("reference: {}: {} {} ({} steps, {}){}\n", ladder, r.label,
+                                 r.ok ? "ok" : "FAILED", r.steps,
+                                 r.reused ? "the same case as an earlier level: reused"
+                                          : fmt::format("{:.1f} CPU s", r.cpu_s),
                                  r.ok ? "" : ": " + r.message);
       });
   study::write_reference(o.out, ref, plan, c);

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates the shipped reference solutions in cases/references/ (docs/reference-solutions.md,
-# "Shipped references"): the paper's sleeper case (Model I), 0.1 s after a 0.2 s start, the
-# tolerance ladder 1e-6 ... 1e-8 and the default discretisation ladders (rail elements per bay,
-# the moving track window). Needs a release build (cmake --preset release && cmake --build
-# --preset release). About 15 CPU min per case on one core.
+# "Shipped references"): the paper's sleeper case (Models I and IV) and IRR-I case (Model IV),
+# 0.1 s after a 0.2 s start, the tolerance ladder 1e-6 ... 1e-8 and the default discretisation
+# ladders (rail elements per bay, the moving track window, the wheelset modes kept). Needs a release build (cmake --preset release && cmake --build
+# --preset release). 10 (Model I) to 22 (Model IV) CPU min per case on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/release/railflex

@@ -98,9 +98,7 @@ class SundialsStepper {
   virtual void root_info(std::span<int> info) = 0;
   // Restart from the (event-modified) state at t; the counters restart.
   virtual void reinitialise(double t, double t_end) = 0;
-  // After a Restart event (a consistent state, no initial-condition computation): restart
-  // from the model's (y, y') with a first step scaled from the last one (0: the integrator's
-  // own first-step estimate).
+  // After a Restart event (a consistent state, no initial-condition computation).
   virtual void restart(double t, double t_end) { reinitialise(t, t_end); }
 
   virtual Counters counters() const = 0;

@@ -149,7 +149,17 @@ LadderResult run_ladder(const std::vector<LadderLevel>& levels,
   for (std::size_t l = 0; l < levels.size(); ++l) {
     if (l > 0 && !(levels[l].h < levels[l - 1].h))
       throw std::invalid_argument("run_ladder: the levels must refine (h decreasing)");
-    res.runs.push_back(run_level(levels[l], channels, output_times, t_end));
+    const LadderLevel& lv = levels[l];
+    auto* cache = lv.reuse_key.empty() ? nullptr : o.runs_by_key;
+    const auto hit = cache ? cache->find(lv.reuse_key) : decltype(cache->end()){};
+    if (cache && hit != cache->end()) {
+      LevelRun again = hit->second;
+      again.label = lv.label, again.h = lv.h, again.cpu_s = 0.0, again.reused = true;
+      res.runs.push_back(std::move(again));
+    } else {
+      res.runs.push_back(run_level(lv, channels, output_times, t_end));
+      if (cache && res.runs.back().ok) cache->emplace(lv.reuse_key, res.runs.back());
+    }
     const LevelRun& r = res.runs.back();
     spent += r.cpu_s;
     if (progress) progress(r);

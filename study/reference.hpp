@@ -19,6 +19,7 @@
 
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ struct LadderLevel {
   std::function<std::unique_ptr<model::DaeSystem>()> make_system;
   solvers::IntegratorOptions options;
   std::string integrator = "ida";
+  // Levels with the same non-empty key are the same run (e.g. a discretisation ladder's first
+  // level, the case's default, is the previous ladder's finest run): with
+  // LadderOptions::runs_by_key, the first one's result is reused.
+  std::string reuse_key;
 };
 
 struct LevelRun {
@@ -47,8 +52,9 @@ struct LevelRun {
   double h = 0.0;
   bool ok = false;
   std::string message;  // why it failed
-  double cpu_s = 0.0;
+  double cpu_s = 0.0;   // 0 for a reused run
   long steps = 0;
+  bool reused = false;  // the result of an earlier level with the same key
   Samples samples;
 };
 
@@ -77,8 +83,10 @@ struct LadderOptions {
   // level need not repeat (measured on the exact oscillator and the Bari wheelset,
   // docs/reference-solutions.md).
   double max_order_used = std::numeric_limits<double>::infinity();
-  double max_cpu_s = 0.0;     // CPU budget of the whole ladder (0: none)
+  double max_cpu_s = 0.0;           // CPU budget of the whole ladder (0: none)
   bool stop_when_converged = true;  // stop once every channel converged (after 3 levels)
+  // Runs by LadderLevel::reuse_key, shared by the ladders of one computation (may be null).
+  std::map<std::string, LevelRun>* runs_by_key = nullptr;
 };
 
 struct LadderResult {

@@ -1,6 +1,7 @@
 #include "study/reference_case.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <charconv>
 #include <cmath>
@@ -23,6 +24,40 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string number(double v) { return fmt::format("{}", v); }
+
+// The values of a resolved case, canonical: its comments (which record where each value came
+// from, a default or a --set) dropped and every number printed as the double it is, so that
+// two levels with the same values are the same run ("480" and "480.0" alike).
+void canonical(const toml::node& n, const std::string& path, std::string& out) {
+  if (const auto* t = n.as_table()) {
+    for (const auto& [k, v] : *t) canonical(v, path + "." + std::string(k.str()), out);
+    return;
+  }
+  if (const auto* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i)
+      canonical(*a->get(i), path + "[" + std::to_string(i) + "]", out);
+    return;
+  }
+  out += path + "=";
+  if (const auto i = n.value<std::int64_t>(); i && n.is_integer())
+    out += fmt::format("{:.17g}", static_cast<double>(*i));
+  else if (const auto d = n.value<double>(); d && n.is_floating_point())
+    out += fmt::format("{:.17g}", *d);
+  else if (const auto b = n.value<bool>())
+    out += *b ? "true" : "false";
+  else if (const auto str = n.value<std::string>())
+    out += "\"" + *str + "\"";
+  out += "\n";
+}
+std::string values_only(const std::string& resolved_toml) {
+  std::string out;
+  try {
+    canonical(toml::parse(resolved_toml), "", out);
+  } catch (const toml::parse_error&) {
+    return resolved_toml;  // as written: only a byte-identical case is reused
+  }
+  return out;
+}
 
 // A ladder level of the case with the given overrides, at rtol (atol scaled by the case's
 // atol / rtol, and the velocity atol likewise).
@@ -52,6 +87,7 @@ struct CaseLevels {
       l.options = run::integrator_options(rc->solver, probe_system);
     }
     l.integrator = rc->solver.name;
+    l.reuse_key = values_only(rc->resolved_toml);  // the same values: the same run
     return l;
   }
 };
@@ -172,6 +208,8 @@ ReferenceSolution compute_reference_solution(
   o.target = plan.target;
   o.window_begin = plan.window_begin;
   o.max_cpu_s = plan.max_cpu_s;
+  std::map<std::string, LevelRun> runs_by_case;
+  o.runs_by_key = &runs_by_case;
   // 1. Tolerances, at the case's discretisation.
   {
     std::vector<LadderLevel> ladder;
@@ -234,8 +272,19 @@ ReferenceSolution compute_reference_solution(
     e.channel = te.channel, e.unit = te.unit;
     e.time_rms = te.error_rms, e.time_max = te.error_max;
     bool ok = te.converged;
+    e.scale = te.scale;
     for (std::size_t k = 0; k < out.refinements.size(); ++k) {
-      const auto& de = out.refinements[k].channels.at(ch);
+      const LadderResult& lr = out.refinements[k];
+      if (ch >= lr.channels.size()) {  // no level of this ladder ran: no estimate
+        e.discretisation.push_back(
+            {out.refinement_names[k], kNoEstimate, kNoEstimate, kNoEstimate, false});
+        ok = false;
+        if (out.message.empty())
+          out.message = fmt::format("not converged: the refinement '{}' failed: {}",
+                                    out.refinement_names[k], lr.message);
+        continue;
+      }
+      const auto& de = lr.channels[ch];
       e.scale = de.scale;
       e.discretisation.push_back(
           {out.refinement_names[k], de.error_rms, de.error_max, de.order, de.order_confirmed});
@@ -245,7 +294,6 @@ ReferenceSolution compute_reference_solution(
             fmt::format("not converged: {} under the refinement '{}' (estimated {:.3g} {})",
                         de.channel, out.refinement_names[k], de.error_rms, de.unit);
     }
-    if (out.refinements.empty()) e.scale = te.scale;
     e.total_rms = e.time_rms, e.total_max = e.time_max;
     for (const auto& p : e.discretisation) e.total_rms += p.rms, e.total_max += p.max;
     e.converged = ok;

@@ -50,8 +50,8 @@ enum class EventAction : std::uint8_t {
   Continue,      // nothing changed; keep integrating
   Reinitialise,  // the model switched (state, mode or pattern): restart from (y, y')
                  // with a consistent-initial-condition computation
-  Restart,       // the model moved (y, y') to an equivalent consistent state (F = 0 holds as
-                 // before, e.g. a track window's shift): restart from them as they are
+  Restart,       // the model moved (y, y') to an equivalent state that satisfies F = 0 (e.g. a
+                 // track window's shift): restart from them as they are, no IC computation
   Stop           // end the solve at the event time
 };
 

@@ -1,5 +1,6 @@
 #include "model/system/vehicle_track_system.hpp"
 
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 
 #include "model/common/errors.hpp"
@@ -115,6 +116,24 @@ struct VehicleTrackSystem::Impl {
             window.shift_bays());
     window.shift();
   }
+  // After a shift the end zones keep a residual in the force rows (their graded dashpots meet
+  // shifted velocities; the bays entering at rest meet the field left ahead). F_v is linear in
+  // v' with the constant, positive definite M, so v' -= M^-1 F_v makes (y, y') consistent
+  // again exactly, without IDACalcIC (docs/track-window.md). False: the residual failed.
+  bool make_consistent_after_shift(double t, std::span<const double> y, std::span<double> yp) {
+    if (mass_factor.rows() == 0) {
+      mass_factor.compute(linear.mass);
+      if (mass_factor.info() != Eigen::Success) return false;
+      shift_residual.resize(static_cast<std::size_t>(layout.n));
+    }
+    if (!residual(t, y, yp, shift_residual, true)) return false;
+    const Eigen::Map<const Eigen::VectorXd> rv(shift_residual.data() + layout.nq, layout.nq);
+    const Eigen::VectorXd dvp = mass_factor.solve(rv);
+    for (int i = 0; i < layout.nq; ++i) yp[static_cast<std::size_t>(layout.nq + i)] -= dvp(i);
+    return true;
+  }
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mass_factor;  // at the first shift
+  std::vector<double> shift_residual;
   // Index of the shift root (after the contact roots).
   static constexpr int kShiftRoot = ContactActiveSet::kRootsPerWheel * kWheels;
 
@@ -291,11 +310,9 @@ bool VehicleTrackSystem::do_roots(double t, std::span<const double> y, std::span
 EventAction VehicleTrackSystem::do_handle_event(double t, std::span<double> y, std::span<double> yp,
                                                 std::span<const int> direction) {
   Impl& s = *impl_;
-  // A window shift moves the track state by whole bays: away from the window's ends it is an
-  // exact translation (the same residual; the contact parameters s and rail loads r keep their
-  // meaning), and the bays entering ahead start at rest, where the field ahead of the vehicle
-  // has decayed. So (y, y') stay consistent and IDA restarts from them without IDACalcIC
-  // (docs/track-window.md).
+  // A window shift moves the track state by whole bays: away from the window's ends an exact
+  // translation; the residual it leaves in the end zones is removed through v' (above), so IDA
+  // restarts from the shifted state as it stands. A contact switch asks for IDACalcIC.
   bool shifted = false, switched = false;
   if (direction[Impl::kShiftRoot] != 0) s.shift_track(y, yp), shifted = true;
   // Contact switches; root 0 (loss / regain of point 0) changes nothing in the DAE.
@@ -304,7 +321,10 @@ EventAction VehicleTrackSystem::do_handle_event(double t, std::span<double> y, s
   for (std::size_t i = kWheels; i < contact.size(); ++i) relevant |= contact[i] != 0;
   if (relevant && s.active.classify(t, y, contact)) s.pattern.sync(s.active), switched = true;
   if (switched) return EventAction::Reinitialise;
-  return shifted ? EventAction::Restart : EventAction::Continue;
+  if (shifted)
+    return s.make_consistent_after_shift(t, y, yp) ? EventAction::Restart
+                                                   : EventAction::Reinitialise;
+  return EventAction::Continue;
 }
 
 void VehicleTrackSystem::do_step_completed(double t, std::span<const double> y,

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -57,7 +58,7 @@ TEST_CASE("reference ladder: the tolerance error of the exact oscillator is boun
   const auto levels = tolerance_levels(
       {1e-5, 1e-6, 1e-7, 1e-8, 1e-9}, [] { return std::make_unique<testing::DampedOscillator>(); });
   study::LadderOptions o;
-  o.target = 1e-12;  // never reached: all five levels run
+  o.target = 1e-12;        // never reached: all five levels run
   o.max_order_used = 1.0;  // a tolerance ladder
   const auto res = study::run_ladder(levels, {"x"}, uniform_times(3.0, 300), 3.0, o);
   REQUIRE(res.runs.size() == 5);
@@ -67,7 +68,11 @@ TEST_CASE("reference ladder: the tolerance error of the exact oscillator is boun
   std::ostringstream dbg;
   for (double c : e.change_rms) dbg << "change " << c << "\n";
   for (double q : e.orders) dbg << "order " << q << "\n";
-  for (const auto& r : res.runs) dbg << r.label << " true " << rms_error(r, [&](double t) { return osc.exact(t)[0]; }, 0.0) << " steps " << r.steps << "\n";
+  for (const auto& r : res.runs)
+    dbg << r.label << " true "
+        << rms_error(
+               r, [&](double t) { return osc.exact(t)[0]; }, 0.0)
+        << " steps " << r.steps << "\n";
   INFO(dbg.str());
   INFO("estimated " << e.error_rms << ", true " << truth << ", order " << e.order);
   // IDA's global error follows the tolerance with an observed order near 1 (tolerance
@@ -84,9 +89,8 @@ TEST_CASE("reference ladder: the tolerance error of the exact oscillator is boun
 TEST_CASE("reference ladder: the Bari wheelset's error at t = 10 against the published solution",
           "[study][reference]") {
   const auto& ref = model::benchmarks::BariWheelset::reference_solution();
-  const auto levels = tolerance_levels({1e-3, 1e-4, 1e-5, 1e-6}, [] {
-    return std::make_unique<model::benchmarks::BariWheelset>();
-  });
+  const auto levels = tolerance_levels(
+      {1e-3, 1e-4, 1e-5, 1e-6}, [] { return std::make_unique<model::benchmarks::BariWheelset>(); });
   study::LadderOptions o;
   o.target = 1e-12;
   o.max_order_used = 1.0;  // a tolerance ladder
@@ -130,7 +134,8 @@ TEST_CASE("reference ladder: the mesh error of a vibrating beam is bounded, with
   const double t_end = 4.0 * M_PI / (M_PI * M_PI);
   const auto res = study::run_ladder(levels, {"w_quarter"}, uniform_times(t_end, 200), t_end, o);
   std::ostringstream runs;
-  for (const auto& r : res.runs) runs << r.label << (r.ok ? " ok " : " failed ") << r.message << "\n";
+  for (const auto& r : res.runs)
+    runs << r.label << (r.ok ? " ok " : " failed ") << r.message << "\n";
   INFO(res.message << "\n" << runs.str());
   REQUIRE(res.runs.size() == 3);
   const auto& e = res.channels.at(0);
@@ -164,4 +169,38 @@ TEST_CASE("reference ladder: an under-resolved ladder is reported as not converg
   CHECK_FALSE(res.channels.at(0).converged);
   CHECK_THAT(res.message,
              Contains("not converged") && Contains("w_quarter") && Contains("3 elements"));
+}
+
+TEST_CASE("reference ladder: a level with the key of an earlier run reuses its result",
+          "[study][reference]") {
+  // Two ladders sharing a run cache: the second ladder's first level is the first ladder's
+  // finest (the same key), so it is not integrated again; its samples are the same.
+  int systems_made = 0;
+  auto make = [&] {
+    ++systems_made;
+    return std::make_unique<testing::DampedOscillator>();
+  };
+  auto keyed = [&](const std::vector<double>& tols) {
+    auto levels = tolerance_levels(tols, make);
+    for (auto& l : levels) {
+      std::ostringstream key;
+      key << "rtol " << l.h;
+      l.reuse_key = key.str();
+    }
+    return levels;
+  };
+  const auto first = keyed({1e-5, 1e-6, 1e-7}), second = keyed({1e-7, 1e-8, 1e-9});
+  std::map<std::string, study::LevelRun> cache;
+  study::LadderOptions o;
+  o.target = 1e-12, o.max_order_used = 1.0, o.runs_by_key = &cache;
+  const auto times = uniform_times(3.0, 300);
+  const auto a = study::run_ladder(first, {"x"}, times, 3.0, o);
+  REQUIRE(systems_made == 3);
+  const auto b = study::run_ladder(second, {"x"}, times, 3.0, o);
+  CHECK(systems_made == 5);  // 1e-7 came from the cache
+  REQUIRE(b.runs.size() == 3);
+  CHECK(b.runs[0].reused);
+  CHECK(b.runs[0].cpu_s == 0.0);
+  CHECK(b.runs[0].samples.values == a.runs[2].samples.values);
+  CHECK_FALSE(b.runs[1].reused);
 }

@@ -111,11 +111,13 @@ TEST_CASE("moving track window: the first wheel's forces follow a long fixed tra
 }
 
 TEST_CASE(
-    "moving track window: a shift keeps the state consistent, so IDA restarts without IDACalcIC",
+    "moving track window: a shift leaves a consistent state, so IDA restarts without IDACalcIC",
     "[system][fe][window]") {
-  // Mid-run state (20 ms at 300 km/h, the vehicle running in from its static start) before a
-  // shift, and the shifted one: away from the window's end zones F(t, y, y') stays as small as
-  // IDA left it, since the shift translates the track state by whole bays (periodic M, C, K).
+  // Mid-run state (20 ms at 300 km/h, the vehicle running in from its static start) and the
+  // shifted one. Away from the window's end zones the shift translates the track state by
+  // whole bays (periodic M, C, K); the residual it leaves in the end zones (dashpots meeting
+  // shifted velocities, bays entering at rest: 23 N here before the correction) is removed
+  // through v' (v' -= M^-1 F_v). So F(t, y, y') after the event is no larger than IDA left it.
   const model::SystemConfig cfg = small_window();
   model::VehicleTrackSystem sys(cfg);
   solvers::IdaIntegrator ida(test::coupled_ida_options(sys, 1e-6, 1e-9));
@@ -142,39 +144,9 @@ TEST_CASE(
   direction.back() = 1;  // the window's shift root (after the contact roots)
   CHECK(sys.handle_event(0.02, y, yp, direction) == model::EventAction::Restart);
   const double after = force_residual();
-  const double load =
-      0.125 *
-      (cfg.vehicle.carbody.mass + 2 * cfg.vehicle.bogie.mass + 4 * cfg.vehicle.wheelset.mass) *
-      cfg.vehicle.gravity;
-  // The residual the shift leaves lies in the window's end zones only: their graded dashpots
-  // meet shifted velocities (behind), the bays entering at rest meet the field left ahead.
-  const model::TrackLayout& tl = sys.track()->layout();
-  const double zone = cfg.track.window_end_zone, len = tl.rail_length();
-  const double bay = cfg.track.params.sleeper_spacing, shift = 2 * bay;
-  double interior = 0;
-  for (int node = 0; node < tl.rail_node_count(); ++node) {
-    // Rows whose state came from outside the front zone (x + shift before the shift), with a
-    // bay's margin for the couplings.
-    const double x = node * tl.element_length();
-    if (x < zone + bay || x > len - zone - shift - bay) continue;
-    for (model::Rail rail : {model::Rail::left, model::Rail::right})
-      for (int d = 0; d < model::kRailNodeDofs; ++d) {
-        const auto row =
-            static_cast<std::size_t>(sys.num_q() + sys.track_offset() +
-                                     tl.rail_dof(rail, node, static_cast<model::RailDof>(d)));
-        interior = std::max(interior, std::abs(r[row]));
-      }
-  }
-  INFO("max |F_v| before the shift " << before << " N, after " << after
-                                     << " N, after outside "
-                                        "the end zones "
-                                     << interior << " N");
-  // Outside the end zones the shift is exact: no more than IDA's own residual.
-  CHECK(interior <= before);
-  // In them, 1e-3 of a wheel load (measured 3.8e-4, 23 N at the front zone's junction with the
-  // bays entering at rest): IDA's first Newton iteration after the restart absorbs it, and the
-  // forces follow the fixed track through the shifts (test above).
-  CHECK(after < 1e-3 * load);
+  INFO("max |F_v| before the shift " << before << " N, after " << after << " N");
+  // 1e-6 N over IDA's own residual: round-off of the correction (23 N solved with M's LDL^T).
+  CHECK(after <= before + 1e-6);
   // The contact equations g(q, s) = 0 and the rail-load equations see the same rail under
   // each wheel: their residuals do not change (1e-12 m: round-off of x - origin in the place
   // within the element).
