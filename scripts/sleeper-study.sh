@@ -12,6 +12,6 @@ for m in 1 4; do
 done
 # Bending frequencies of the CRH380A wheelset of cases/wheelsets/crh380a.toml (its header).
 /usr/bin/python3 scripts/plot_run.py out/sleeper/sleeper-300.png out/sleeper/model1 out/sleeper/model4 \
-  --labels "Model I (rigid),Model IV (flexible)" --spacing 0.6 --bending 115.8,201.8,359.8 \
+  --labels "Model I (rigid),Model IV (flexible)" --spacing 0.6 --bending 115.2,208.6,342.4 \
   --title "Sleeper excitation, 300 km/h: first wheel forces (Models I and IV)"
 echo "sleeper study: results in out/sleeper/"
