@@ -21,12 +21,13 @@ using namespace railflex;
 // the rate over [t_skip, t_end] is a difference within one step sequence.
 static solvers::SolverStatistics solve(const io::RunCase& c, double t_skip, double t_end,
                                        solvers::SolverStatistics& at_skip, std::size_t& n,
-                                       int& track_dofs, int& moves, bool reduced) {
+                                       int& track_dofs, int& moves, long& shifts, bool reduced) {
   auto sys = run::make_system(c);
   const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(sys.get());
   auto opts = run::integrator_options(c.solver, *sys);
-  // Phase timers on this thread's CPU clock: robust when other jobs share the machine.
-  opts.cpu_phase_timers = true;
+  // Phase timers on the default clock (the time-stamp counter: wall time, a few ns per
+  // reading); the run's own CPU time is read once. Measure on a quiet machine.
+  opts.cpu_phase_timers = false;
   opts.linear_solver = reduced ? solvers::LinearSolverKind::Auto : solvers::LinearSolverKind::Klu;
   solvers::IdaIntegrator ida(opts);
   solvers::SolveRequest req;
@@ -39,8 +40,12 @@ static solvers::SolverStatistics solve(const io::RunCase& c, double t_skip, doub
   n = sys->size();
   track_dofs = vts ? vts->num_q() - vts->track_offset() : 0;
   moves = vts ? vts->window_moves() : 0;
+  shifts = vts ? vts->track_shifts() : 0;
   return res.stats;
 }
+
+// Extra `--set key=value` overrides from the command line, applied to every case.
+static std::vector<std::string> g_extra_sets;
 
 static void bench_case(const char* label, const char* file, double t_end, bool reduced,
                        bool fixed_track = false) {
@@ -50,35 +55,37 @@ static void bench_case(const char* label, const char* file, double t_end, bool r
   std::vector<std::string> sets{"run.transient=0.001"};
   if (fixed_track)
     sets.push_back("track.window=\"fixed\""), sets.push_back("track.sleeper.count=320");
+  sets.insert(sets.end(), g_extra_sets.begin(), g_extra_sets.end());
   const auto c =
       io::load_run_case(std::string(RAILFLEX_SOURCE_DIR) + "/cases/" + file, sets, t_end);
   std::size_t n = 0;
   int nt = 0, moves = 0;
+  long shifts = 0;
   // The rate over [t_skip, t_end] of one run: its statistics at t_end minus those at the first
   // step reaching t_skip. (Two runs to t_skip and t_end take different step sequences from
   // the start, IDA scaling its first steps with the end time: their difference could be
   // negative.)
   solvers::SolverStatistics a;
-  const auto b = solve(c, t_skip, t_end, a, n, nt, moves, reduced);
+  const auto b = solve(c, t_skip, t_end, a, n, nt, moves, shifts, reduced);
   const double span = b.t - a.t, wall = b.wall_s - a.wall_s, cpu = b.cpu_s - a.cpu_s;
   const long steps = b.steps - a.steps;
   const double res = b.residual_s - a.residual_s, jac = b.jacobian_s - a.jacobian_s,
                fac = b.setup_s - a.setup_s, sol = b.solve_s - a.solve_s;
   std::printf(
       "%s, %s linear solver: n = %zu (track DOFs %d), simulated %.3f..%.3f s: CPU %.2f s -> "
-      "%.0f CPU s per simulated s (wall %.0f; %.2f ms CPU per step, mean step %.2f us)\n",
+      "%.1f CPU s per simulated s (wall %.1f; %.2f ms CPU per step, mean step %.2f us)\n",
       label, reduced ? "reduced" : "full", n, nt, a.t, b.t, cpu, cpu / span, wall / span,
       1e3 * cpu / static_cast<double>(steps), 1e6 * span / static_cast<double>(steps));
   std::printf("  factorised matrix: order %ld, LU factors %ld non-zeros\n", b.linear_system_size,
               b.factor_nnz);
   std::printf(
       "  steps %ld, residuals %ld, Jacobians %ld, factorisations %ld (with pivoting %ld), "
-      "Newton iterations %ld, convergence failures %ld, error-test failures %ld, window moves "
-      "%d\n",
+      "Newton iterations %ld, convergence failures %ld, error-test failures %ld\n  whole run: "
+      "contact coupling-window moves %d, track window shifts %ld\n",
       steps, b.residual_evals - a.residual_evals, b.jacobian_evals - a.jacobian_evals,
       b.linear_setups - a.linear_setups, b.pivoting_factorisations - a.pivoting_factorisations,
       b.nonlinear_iters - a.nonlinear_iters, b.nonlinear_conv_fails - a.nonlinear_conv_fails,
-      b.error_test_fails - a.error_test_fails, moves);
+      b.error_test_fails - a.error_test_fails, moves, shifts);
   std::printf(
       "  whole run 0..%.3f s: steps %ld, residuals %ld, Jacobians %ld, factorisations %ld\n", b.t,
       b.steps, b.residual_evals, b.jacobian_evals, b.linear_setups);
@@ -91,7 +98,26 @@ static void bench_case(const char* label, const char* file, double t_end, bool r
 int main(int argc, char** argv) {
   const double t_end = argc > 1 ? std::atof(argv[1]) : 0.05;
   std::printf("coupled model benchmark: paper sleeper case, 300 km/h, IDA rtol 1e-5\n");
-  const bool compare = argc > 2 && std::string(argv[2]) == "--compare";
+  bool compare = false, only_model4 = false;
+  for (int k = 2; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--compare")
+      compare = true;
+    else if (a == "--model4")
+      only_model4 = true;
+    else if (a == "--set" && k + 1 < argc)
+      g_extra_sets.emplace_back(argv[++k]);
+    else {
+      std::fprintf(stderr, "usage: %s [T_END] [--compare] [--model4] [--set key=value]...\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  for (const auto& s : g_extra_sets) std::printf("  with --set %s\n", s.c_str());
+  if (only_model4) {
+    bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end, true);
+    return 0;
+  }
   bench_case("FE track, Model I", "paper/sleeper-300-model1.toml", t_end, true);
   bench_case("FE track, Model IV", "paper/sleeper-300-model4.toml", t_end, true);
   if (compare) {

@@ -54,7 +54,8 @@ Series simulate(const model::SystemConfig& cfg, const io::RunCase& c, double t_e
   solvers::SolveRequest req;
   req.t_end = t_end;
   const double dt = 1.0 / c.run.sample_rate;
-  for (long k = 1; k * dt <= t_end + 1e-12; ++k) req.output_times.push_back(k * dt);
+  for (long k = 1; static_cast<double>(k) * dt <= t_end + 1e-12; ++k)
+    req.output_times.push_back(static_cast<double>(k) * dt);
   req.observer = [&](double t, std::span<const double> y, std::span<const double> yp) {
     sys.outputs(t, y, yp, out);
     s.t.push_back(t), s.normal.push_back(out[in]), s.lateral.push_back(out[il]);
@@ -212,9 +213,9 @@ int main(int argc, char** argv) {
         k, k * bay, f_shift, ahead, behind, m.track.window_end_zone, s.unknowns, s.shifts,
         s.stats.steps, s.wall_s, s.wall_s / t_end,
         static_cast<double>(s.stats.steps - s.at_transient.steps) / (t_end - s.at_transient.t),
-        (s.stats.cpu_s - s.at_transient.cpu_s) / (t_end - s.at_transient.t), dn, ppn, dl, ppl, per_step(s, s.stats.cpu_s),
-        per_step(s, s.stats.residual_s), per_step(s, s.stats.jacobian_s),
-        per_step(s, s.stats.setup_s), per_step(s, s.stats.solve_s),
+        (s.stats.cpu_s - s.at_transient.cpu_s) / (t_end - s.at_transient.t), dn, ppn, dl, ppl,
+        per_step(s, s.stats.cpu_s), per_step(s, s.stats.residual_s),
+        per_step(s, s.stats.jacobian_s), per_step(s, s.stats.setup_s), per_step(s, s.stats.solve_s),
         per_step(s, s.stats.cpu_s - s.stats.residual_s - s.stats.jacobian_s - s.stats.setup_s -
                         s.stats.solve_s),
         s.stats.jacobian_evals, s.stats.symbolic_factorisations, s.stats.linear_system_size,

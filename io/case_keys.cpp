@@ -703,6 +703,9 @@ void run_keys(Table& t) {
            "absolute tolerance of the positions and contact parameters");
   t.number("solver.atol_velocity", "m/s or rad/s", def(s.atol_velocity), ge(0),
            "absolute tolerance of the velocities; 0 = solver.atol 2 pi 1 kHz");
+  t.number("solver.end_zone_atol_factor", "1", def(s.end_zone_atol_factor), closed(1, 1e6),
+           "factor on the absolute tolerances of the FE track's unknowns in its absorbing end "
+           "zones, docs/track-window.md");
   t.number("solver.max_step", "s", def(s.max_step), ge(0), "step limit; 0 = unlimited");
   t.integer("solver.max_order", def(s.max_order), closed(1, 5), "BDF order limit");
   t.choice("solver.linear_solver", "linear solver", {"auto", "dense", "klu", "klu-reduced"},

@@ -461,6 +461,7 @@ void read_solver(CaseFile& file, SolverSettings& s) {
   t.allow("step");
   s.rho_inf = t.get<double>("rho_inf");
   s.atol_velocity = t.get<double>("atol_velocity");
+  s.end_zone_atol_factor = t.get<double>("end_zone_atol_factor");
   s.max_step = t.get<double>("max_step");
   s.max_order = t.get<int>("max_order");
   s.linear_solver = t.get<std::string>("linear_solver");

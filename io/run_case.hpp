@@ -44,6 +44,9 @@ struct SolverSettings {
   // Absolute tolerance of the velocity unknowns v [m/s, rad/s]; 0 = atol * 2 pi * 1 kHz
   // (the velocity of an atol-sized displacement at the top of the resolved band).
   double atol_velocity = 0.0;
+  // Factor on the absolute tolerances of the FE track's unknowns inside its absorbing end
+  // zones (positions and velocities; docs/track-window.md, "Tolerances in the end zones").
+  double end_zone_atol_factor = 100.0;
   double max_step = 0.0;  // s, 0 = unlimited
   int max_order = 5;
   std::string linear_solver = "auto";  // auto | dense | klu | klu-reduced

@@ -74,6 +74,13 @@ solvers::IntegratorOptions integrator_options(const io::SolverSettings& s,
     const double atol_v = s.atol_velocity > 0.0 ? s.atol_velocity : s.atol * 2.0 * M_PI * 1000.0;
     o.atol_vector.assign(system.size(), s.atol);
     for (std::size_t i = m; i < 2 * m; ++i) o.atol_vector[i] = atol_v;
+    // The FE track's absorbing end zones: looser, so that the error test does not follow the
+    // zones' own transients (a window shift moves the graded dashpots under moving rail).
+    if (const auto* vts = dynamic_cast<const model::VehicleTrackSystem*>(&system))
+      for (const int i : vts->end_zone_positions()) {
+        const auto k = static_cast<std::size_t>(i);
+        o.atol_vector[k] *= s.end_zone_atol_factor, o.atol_vector[m + k] *= s.end_zone_atol_factor;
+      }
   }
   return o;
 }

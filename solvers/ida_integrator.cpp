@@ -50,7 +50,7 @@ struct CallbackData {
   SUNLinearSolver inner_ls = nullptr;  // the KLU/dense solver inside the timing wrapper
   ReducedKlu* reduced = nullptr;       // set when the inner solver is the reduced KLU
   bool first_pattern = true;
-  double (*now)() = sundials::wall_now;  // phase clock
+  double (*now)() = sundials::tick_now;  // phase clock
   long fd_residuals = 0;
   long symbolic = 0;
   double residual_s = 0, jacobian_s = 0, setup_s = 0, solve_s = 0;

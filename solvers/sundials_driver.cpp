@@ -1,5 +1,9 @@
 #include "solvers/sundials_driver.hpp"
 
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
+
 #include <fmt/format.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -47,6 +51,30 @@ double thread_cpu_now() {
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+#if defined(__x86_64__)
+namespace {
+// Seconds per time-stamp-counter tick, measured once against steady_clock over 2 ms (the
+// invariant TSC of x86-64 CPUs since about 2008 runs at a constant rate: relative error of
+// the phase times ~1e-3, far below their run-to-run spread).
+double seconds_per_tick() {
+  static const double value = [] {
+    using Clock = std::chrono::steady_clock;
+    const auto w0 = Clock::now();
+    const auto c0 = __rdtsc();
+    auto w1 = w0;
+    while (w1 - w0 < std::chrono::milliseconds(2)) w1 = Clock::now();
+    const auto c1 = __rdtsc();
+    return std::chrono::duration<double>(w1 - w0).count() / static_cast<double>(c1 - c0);
+  }();
+  return value;
+}
+}  // namespace
+
+double tick_now() { return static_cast<double>(__rdtsc()) * seconds_per_tick(); }
+#else
+double tick_now() { return wall_now(); }
+#endif
 
 void check_request(const SolveRequest& request, const IntegratorOptions& o, std::size_t n,
                    double t0, const char* who) {

@@ -108,9 +108,14 @@ class SundialsStepper {
   virtual ErrorComponent worst_component() const = 0;
 };
 
-// CPU seconds of this thread, and wall seconds since the epoch (the phase clocks).
+// CPU seconds of this thread, and wall seconds since the epoch.
 double thread_cpu_now();
 double wall_now();
+// Wall seconds from the CPU's time-stamp counter (x86-64; elsewhere wall_now()): the default
+// phase clock. A few ns per reading where clock_gettime may be a system call (~1.5 us on
+// virtual machines whose clock source has no vDSO path, e.g. kvm-clock without a stable TSC
+// page), and the phases are read ~10 times per IDA step.
+double tick_now();
 
 // When a solve started (SolverStatistics::wall_s, cpu_s include the set-up).
 struct StartTime {

@@ -237,6 +237,12 @@ int VehicleTrackSystem::num_q() const { return impl_->layout.nq; }
 int VehicleTrackSystem::num_vehicle_dofs() const { return impl_->layout.nv; }
 int VehicleTrackSystem::track_offset() const { return impl_->layout.t0; }
 const TrackModel* VehicleTrackSystem::track() const { return impl_->track.get(); }
+std::vector<int> VehicleTrackSystem::end_zone_positions() const {
+  if (!impl_->track) return {};
+  auto dofs = impl_->track->end_zone_dofs();
+  for (int& d : dofs) d += track_offset();
+  return dofs;
+}
 int VehicleTrackSystem::num_modes_per_wheelset() const { return impl_->layout.nm; }
 int VehicleTrackSystem::num_contacts() const { return kWheels; }
 int VehicleTrackSystem::points_per_wheel() const { return kPointsPerWheel; }
@@ -247,6 +253,7 @@ long VehicleTrackSystem::dropped_loaded_contacts() const { return impl_->active.
 long VehicleTrackSystem::fold_jumps() const { return impl_->active.fold_jumps(); }
 long VehicleTrackSystem::candidate_searches() const { return impl_->active.candidate_searches(); }
 int VehicleTrackSystem::window_moves() const { return impl_->pattern.window_moves(); }
+long VehicleTrackSystem::track_shifts() const { return static_cast<long>(impl_->window.shifts()); }
 long VehicleTrackSystem::pattern_switches() const { return impl_->pattern.switches(); }
 int VehicleTrackSystem::modal_index(int ws, int j) const { return impl_->layout.modal(ws, j); }
 const Vehicle& VehicleTrackSystem::vehicle() const { return impl_->vehicle; }

@@ -67,7 +67,12 @@ class VehicleTrackSystem final : public DaeSystem {
   int num_q() const;                // vehicle DOFs + modal coordinates + track DOFs
   int track_offset() const;         // index in q of the first FE track DOF (num_q() if rigid)
   const TrackModel* track() const;  // null on rigid rails
-  int num_vehicle_dofs() const;     // first num_vehicle_dofs() entries of q
+  // Indices in q of the track DOFs inside the FE track's absorbing end zones (ascending; empty
+  // on rigid rails): artificial boundary regions whose state matters only through what they
+  // reflect, so that the solver may hold them to a looser absolute tolerance
+  // (solver.end_zone_atol_factor, docs/track-window.md).
+  std::vector<int> end_zone_positions() const;
+  int num_vehicle_dofs() const;  // first num_vehicle_dofs() entries of q
   int num_modes_per_wheelset() const;
   int num_contacts() const;  // 8 (one per wheel, w1l, w1r, ..., w4r)
   // Contact points per wheel (3): point k of wheel w is contact slot w + 8 k of
@@ -79,6 +84,7 @@ class VehicleTrackSystem final : public DaeSystem {
   long candidate_searches() const;  // global searches done for second-point candidates
   long fold_jumps() const;          // first points moved at a fold (their minimum vanished)
   int window_moves() const;         // rail-node window moves so far (FE track)
+  long track_shifts() const;        // moving track window: bay shifts so far
   long pattern_switches() const;    // pattern rebuilds for a changed active set
   int modal_index(int wheelset, int mode) const;  // index in q of mode j (0-based) of ws k (1..4)
   const Vehicle& vehicle() const;

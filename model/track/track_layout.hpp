@@ -42,6 +42,10 @@ class TrackLayout {
   double rail_length() const { return le_ * (nodes_ - 1); }
 
   double node_x(int node) const { return le_ * node; }
+  // The DOFs of a station (a rail node with both rails and, at a sleeper, the sleeper and its
+  // ballast): [station_begin(node), station_end(node)).
+  int station_begin(int node) const { return station_[node]; }
+  int station_end(int node) const { return node + 1 < nodes_ ? station_[node + 1] : size_; }
   int sleeper_node(int sleeper) const { return (sleeper + 1) * per_bay_; }
   double sleeper_x(int sleeper) const { return node_x(sleeper_node(sleeper)); }
 

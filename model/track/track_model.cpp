@@ -209,6 +209,18 @@ double TrackModel::rigid_mass_y() const {
   return 2.0 * p.rail.mass_per_length * layout_.rail_length() + p.sleeper_count * p.sleeper_mass;
 }
 
+std::vector<int> TrackModel::end_zone_dofs() const {
+  std::vector<int> out;
+  const double zone = params_.ends.length, length = layout_.rail_length();
+  if (!(zone > 0.0)) return out;
+  for (int node = 0; node < layout_.rail_node_count(); ++node) {
+    const double x = layout_.node_x(node);
+    if (std::min(x, length - x) >= zone) continue;
+    for (int d = layout_.station_begin(node); d < layout_.station_end(node); ++d) out.push_back(d);
+  }
+  return out;
+}
+
 namespace {
 // 3-point Gauss-Legendre on [-1, 1].
 constexpr double kGaussX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};

@@ -130,6 +130,9 @@ class TrackModel {
   // Total mass that moves with a rigid vertical (z) or lateral (y) translation.
   double rigid_mass_z() const;
   double rigid_mass_y() const;
+  // The DOFs of the stations inside the absorbing end zones (distance from a rail end below
+  // params().ends.length), ascending; empty without zones.
+  std::vector<int> end_zone_dofs() const;
 
  private:
   // Adds weight x the point interpolation at xi of the element whose first node is node

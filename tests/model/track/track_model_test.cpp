@@ -5,6 +5,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
@@ -646,4 +647,34 @@ TEST_CASE("track: the twist-rate window ramps the torsion rate smoothly through 
   LoadCompliance narrow;
   t.load_compliance(p, narrow, 0.004);
   CHECK(narrow.rate(3, 3) == patch_only.rate(3, 3));
+}
+
+TEST_CASE("track: the end-zone DOFs are the stations under the zones' dashpots") {
+  // Independent of end_zone_dofs(): the zones' dashpots are the difference of the damping
+  // matrices with and without zones; every DOF they act on must be listed, and every listed
+  // DOF must belong to a station within the zone length of a rail end.
+  const TrackParams with = preset({"sleeper.count=30", "ends.damping_zone_length=3.0"});
+  const TrackParams without = preset({"sleeper.count=30", "ends.damping_zone_length=0.0"});
+  const TrackModel t(with), free(without);
+  const auto zone = t.end_zone_dofs();
+  CHECK(free.end_zone_dofs().empty());
+  REQUIRE(std::is_sorted(zone.begin(), zone.end()));
+  const std::set<int> listed(zone.begin(), zone.end());
+  const Eigen::SparseMatrix<double> dashpots = t.damping() - free.damping();
+  int acted_on = 0;
+  for (int j = 0; j < dashpots.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(dashpots, j); it; ++it)
+      if (std::abs(it.value()) > 0.0) {
+        ++acted_on;
+        CHECK(listed.count(static_cast<int>(it.row())) == 1);
+      }
+  CHECK(acted_on > 0);
+  const auto& lay = t.layout();
+  const double length = lay.rail_length();
+  for (int node = 0; node < lay.rail_node_count(); ++node) {
+    const double x = lay.node_x(node);
+    const bool in_zone = std::min(x, length - x) < 3.0;
+    for (int d = lay.station_begin(node); d < lay.station_end(node); ++d)
+      CHECK(listed.count(d) == (in_zone ? 1u : 0u));
+  }
 }
