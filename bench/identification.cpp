@@ -4,7 +4,7 @@
 // the share of sensitivity and plain runs, the estimates against the truth.
 //
 // Usage: railflex_bench_identification [scenario=pad|track3] [jobs=2] [rtol=1e-7] [atol=1e-10]
-//        [sensitivities=0|1]
+//        [sensitivities=0|1] [noise_floor=1|0] [probe=0|1]
 //   pad:    the rail-pad stiffness from 0.03 s of axle-box accelerations under sleeper passing
 //           (cases/paper/sleeper-300-model1.toml, 2 % noise), time-domain residuals;
 //   track3: pad, ballast and subgrade stiffness from 1 s of axle-box spectra (log-PSD bands,
@@ -13,12 +13,15 @@
 //           seed).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "identification/case_simulator.hpp"
 #include "identification/fit.hpp"
@@ -109,7 +112,8 @@ int main(int argc, char** argv) {
     const id::CaseSimulator truth(spec, s.truth, obs);
     truth.simulate(s.truth, e.measured);
   }
-  const double record_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const double record_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   std::mt19937_64 rng(2026);
   std::normal_distribution<double> unit(0.0, 1.0);
   for (auto& ch : e.measured) {
@@ -119,6 +123,10 @@ int main(int argc, char** argv) {
     for (double& v : ch) v += sigma * unit(rng);
     e.sigma.push_back(sigma);
   }
+  // Spectra: the record's white noise is known here (as a sensor's noise floor would be): its
+  // density 2 sigma^2 / f_s is added to the simulated PSD (docs/identification.md).
+  if (s.kind != id::ResidualKind::kTime && !(a.count("noise_floor") && a["noise_floor"] == "0"))
+    e.noise_floor = e.sigma;
   e.spec.rtol = rtol, e.spec.atol = atol;
   std::vector<double> initial;
   for (const auto& p : s.params) initial.push_back(p.initial);
@@ -130,22 +138,56 @@ int main(int argc, char** argv) {
   o.jobs = jobs;
   o.sensitivities = a.count("sensitivities") && a["sensitivities"] == "1";
   o.progress = [](const id::FitProgress& p) {
-    fmt::print("  iteration {:2d}  cost {:.6g}  runs {}  step {:.3g} sigma  {:.0f} s\n", p.iteration,
-               p.cost, p.evaluations, p.step_sigma, p.elapsed_s);
+    fmt::print("  iteration {:2d}  cost {:.6g}  runs {}  step {:.3g} sigma  {:.0f} s\n",
+               p.iteration, p.cost, p.evaluations, p.step_sigma, p.elapsed_s);
     std::fflush(stdout);
   };
-  fmt::print("identification benchmark '{}': {} parameters, {} residuals ({}), rtol {:g} atol {:g}, "
-             "{} jobs; record {:.1f} s\n",
-             name, s.params.size(), model.size(), id::residual_kind_name(s.kind), rtol, atol, jobs,
-             record_s);
+  fmt::print(
+      "identification benchmark '{}': {} parameters, {} residuals ({}), rtol {:g} atol {:g}, "
+      "{} jobs; record {:.1f} s\n",
+      name, s.params.size(), model.size(), id::residual_kind_name(s.kind), rtol, atol, jobs,
+      record_s);
+  if (a.count("probe") && a["probe"] == "1") {
+    // The cost surface near the start and at the truth, without fitting: the cost at the truth
+    // (about half the residual count if the noise model holds), and along the first parameter
+    // at relative steps 1e-3 and 1e-2 (smooth and quadratic if the central differences of the
+    // fit see the cost's slope, erratic if they see the simulation's jitter).
+    std::vector<std::pair<std::string, std::vector<double>>> points{{"start", initial},
+                                                                    {"truth", s.truth}};
+    for (const double f : {-1e-3, 1e-3}) {
+      auto th = initial;
+      th[0] *= 1.0 + f;
+      points.push_back({fmt::format("start, {} x (1 {:+g})", s.params[0].name, f), th});
+    }
+    std::vector<std::vector<double>> res(points.size(), std::vector<double>(model.size()));
+    std::vector<std::thread> pool;
+    std::atomic<std::size_t> next{0};
+    for (int w = 0; w < jobs; ++w)
+      pool.emplace_back([&] {
+        for (std::size_t k; (k = next++) < points.size();)
+          model.residuals(points[k].second, res[k]);
+      });
+    for (auto& t : pool) t.join();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      double c = 0, dmax = 0;
+      for (std::size_t i = 0; i < res[k].size(); ++i)
+        c += 0.5 * res[k][i] * res[k][i], dmax = std::max(dmax, std::abs(res[k][i] - res[0][i]));
+      fmt::print("  {:40s} cost {:.6g}  max |r - r(start)| {:.4g}\n", points[k].first, c, dmax);
+    }
+    fmt::print("  residuals at the truth, in order:");
+    for (std::size_t i = 0; i < res[1].size(); ++i) fmt::print("{}{:.1f}", i % 20 ? " " : "\n    ", res[1][i]);
+    fmt::print("\n");
+    return 0;
+  }
   const auto r = id::fit(s.params, model, o);
-  fmt::print("{}: {} iterations, {} runs ({} failed), wall {:.1f} s; Jacobians {} by sensitivities "
-             "({:.1f} s), {} by central differences; plain runs {:.1f} s\n",
-             r.termination, r.iterations, r.simulations, r.failed_simulations, r.wall_s,
-             r.jacobian_sensitivity, r.sensitivity_s, r.jacobian_differences, r.plain_s);
+  fmt::print(
+      "{}: {} iterations, {} runs ({} failed), wall {:.1f} s; Jacobians {} by sensitivities "
+      "({:.1f} s), {} by central differences; plain runs {:.1f} s\n",
+      r.termination, r.iterations, r.simulations, r.failed_simulations, r.wall_s,
+      r.jacobian_sensitivity, r.sensitivity_s, r.jacobian_differences, r.plain_s);
   for (std::size_t j = 0; j < s.params.size(); ++j)
-    fmt::print("  {} = {:.6g} +- {:.3g} (truth {:.6g}: {:+.2f} standard errors)\n", s.params[j].name,
-               r.estimate[j], r.std_error[j], s.truth[j],
+    fmt::print("  {} = {:.6g} +- {:.3g} (truth {:.6g}: {:+.2f} standard errors)\n",
+               s.params[j].name, r.estimate[j], r.std_error[j], s.truth[j],
                (r.estimate[j] - s.truth[j]) / r.std_error[j]);
   fmt::print("  reduced chi-square {:.3g}; {}\n", r.reduced_chi2, r.identifiability.message);
   return 0;

@@ -4,8 +4,9 @@
 //   railflex identify <case.toml> --measured FILE.csv[;key=value...] [--measured ...]
 //       --channel ab1l_acc_z [--channel ...] --param track.pad.kz=5e7[:1e7:3e8] [--param ...]
 //       [--prior NAME=MEAN:SIGMA] [--set key=value ...] [--residual time|psd|third-octave]
-//       [--f-min F --f-max F --band-hz B --segment S --overlap O] [--t-begin T] [--t-end T]
-//       [--sigma S] [--rtol R] [--atol A] [--jobs N] [--max-iterations N] [--out DIR]
+//       [--f-min F --f-max F --band-hz B --segment S --overlap O] [--noise-floor S|R%]
+//       [--t-begin T] [--t-end T] [--sigma S] [--rtol R] [--atol A] [--jobs N] [--max-iterations N]
+//       [--out DIR]
 //
 // Writes DIR/fit.json, DIR/fit_timeseries.csv or DIR/fit_spectra.csv (measured against fitted)
 // and DIR/case.resolved.toml at the estimate (one per measured run), each atomically.
@@ -21,6 +22,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/noise_level.hpp"
 #include "identification/case_simulator.hpp"
 #include "identification/fit.hpp"
 #include "identification/residuals.hpp"
@@ -37,7 +39,7 @@ namespace id = railflex::identification;
 namespace fs = std::filesystem;
 
 struct Options {
-  std::string case_file, out = "identify-out", residual = "time";
+  std::string case_file, out = "identify-out", residual = "time", noise_floor;
   std::vector<std::string> measured, channels, params, priors, set;
   double t_begin = 0.0, t_end = 0.0, sigma = 0.0, rtol = 1e-7, atol = 1e-10;
   bool sigma_given = false, solver_check = true, model_scatter = true, sensitivities = false;
@@ -145,6 +147,13 @@ void check_options(const Options& o) {
     throw InputError(fmt::format("--rtol {} and --atol {} must be > 0", o.rtol, o.atol));
   if (o.sigma_given && !(o.sigma > 0.0 && std::isfinite(o.sigma)))
     throw InputError(fmt::format("--sigma {}: the noise standard deviation must be > 0", o.sigma));
+  if (!o.noise_floor.empty()) {
+    (void)railflex::cli::parse_noise_level(o.noise_floor, "--noise-floor");
+    if (o.residual == "time")
+      throw InputError(
+          "--noise-floor applies to spectral residuals (--residual psd or third-octave); a time "
+          "series carries its noise in --sigma");
+  }
   if (o.max_iterations < 1)
     throw InputError(fmt::format("--max-iterations {} must be >= 1", o.max_iterations));
   if (o.jobs < 1) throw InputError(fmt::format("--jobs {} must be >= 1", o.jobs));
@@ -194,6 +203,10 @@ std::vector<id::Experiment> read_experiments(const Options& o,
         throw InputError(fmt::format("{}: channel {} is identically zero: give --sigma", e.label,
                                      o.channels[k]));
       e.sigma.push_back(s);
+    }
+    if (!o.noise_floor.empty()) {
+      const auto floor = railflex::cli::parse_noise_level(o.noise_floor, "--noise-floor");
+      for (const auto& ch : e.measured) e.noise_floor.push_back(floor.sigma(ch));
     }
     out.push_back(std::move(e));
   }
@@ -382,6 +395,7 @@ int run(const Options& o) {
   j["sigma"] = o.sigma_given                     ? nlohmann::json(o.sigma)
                : kind == id::ResidualKind::kTime ? nlohmann::json("rms of each channel")
                                                  : nlohmann::json("chi-square model of the bands");
+  if (!o.noise_floor.empty()) j["noise_floor"] = o.noise_floor;
   j["rtol"] = sim0.rtol();
   j["atol"] = sim0.atol();
   j["atol_velocity"] = sim0.atol_velocity();
@@ -520,6 +534,10 @@ const bool registered = railflex::cli::register_command(
           ->default_val(true);
       app.add_option("--t-begin", o->t_begin, "First measured time used [s]");
       app.add_option("--t-end", o->t_end, "Last measured time used [s] (default: all)");
+      app.add_option("--noise-floor", o->noise_floor,
+                     "Spectra: the record's white sensor noise, SIGMA in the channel's unit or R% "
+                     "of each channel's RMS; its floor 2 SIGMA^2 / f_s is added to the simulated "
+                     "PSD (default: none)");
       auto* sigma = app.add_option("--sigma", o->sigma,
                                    "Noise standard deviation of every channel (default: weight "
                                    "by RMS)");

@@ -14,6 +14,7 @@
 #include <random>
 
 #include "cli/command.hpp"
+#include "cli/noise_level.hpp"
 #include "identification/case_simulator.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -37,17 +38,7 @@ int run(const Options& o) {
   if (!(o.rtol > 0.0) || !(o.atol > 0.0))
     throw InputError(fmt::format("--rtol {} and --atol {} must be > 0", o.rtol, o.atol));
   // --noise SIGMA (channel units) or R% of each channel's RMS.
-  const bool relative = !o.noise.empty() && o.noise.back() == '%';
-  std::size_t used = 0;
-  double noise = 0.0;
-  try {
-    noise = std::stod(relative ? o.noise.substr(0, o.noise.size() - 1) : o.noise, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used + (relative ? 1 : 0) != o.noise.size() || !(noise >= 0.0) || !std::isfinite(noise))
-    throw InputError(
-        fmt::format("--noise {}: expected SIGMA >= 0 or a percentage, e.g. 3%", o.noise));
+  const auto noise = railflex::cli::parse_noise_level(o.noise, "--noise");
   // The case without the random irregularity (for its speed and start), whose keys a --set may
   // refine (e.g. irregularity.synth.components=vertical).
   std::vector<std::string> sets;
@@ -86,13 +77,7 @@ int run(const Options& o) {
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> unit(0.0, 1.0);
   std::vector<double> sigma;
-  for (auto& ch : y) {
-    double s2 = 0.0;
-    for (double v : ch) s2 += v * v;
-    const double s =
-        relative ? 0.01 * noise * std::sqrt(s2 / static_cast<double>(ch.size())) : noise;
-    sigma.push_back(s);
-  }
+  for (const auto& ch : y) sigma.push_back(noise.sigma(ch));
   for (std::size_t i = 0; i < times.size(); ++i)
     for (std::size_t k = 0; k < y.size(); ++k) y[k][i] += sigma[k] * unit(rng);
   railflex::io::AtomicFile f(o.out);

@@ -69,6 +69,8 @@ ExperimentResiduals::ExperimentResiduals(Experiment experiment, ResidualKind kin
     }
   } else {
     sample_rate_ = uniform_rate(e_);
+    if (!e_.noise_floor.empty() && e_.noise_floor.size() != nc)
+      throw std::invalid_argument("ExperimentResiduals: one noise floor per channel");
     const auto bk = band_kind(kind_);
     for (std::size_t k = 0; k < nc; ++k) {
       Psd psd;
@@ -105,7 +107,8 @@ void ExperimentResiduals::transform(const std::vector<std::vector<double>>& y,
   }
   const auto bk = band_kind(kind_);
   for (std::size_t k = 0; k < y.size(); ++k) {
-    const auto psd = welch_psd(y[k], sample_rate_, spectral_.welch);
+    auto psd = welch_psd(y[k], sample_rate_, spectral_.welch);
+    if (!e_.noise_floor.empty()) add_white_noise_floor(psd, e_.noise_floor[k], sample_rate_);
     band_values(psd, bands_, bk, out.subspan(k * bands_.size(), bands_.size()));
   }
 }

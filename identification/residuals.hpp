@@ -43,6 +43,9 @@ struct Experiment {
   std::vector<double> times;                  // s, increasing, > 0
   std::vector<std::vector<double>> measured;  // [channel][sample]
   std::vector<double> sigma;                  // per channel, time domain only
+  // Spectra: per channel, the standard deviation of the record's white sensor noise, whose
+  // floor 2 sigma^2 / f_s is added to the simulated PSD before banding (empty: no floor).
+  std::vector<double> noise_floor;
 };
 
 // A measured band or sample against its simulated value (fit_timeseries.csv, fit_spectra.csv).

@@ -78,6 +78,20 @@ Psd welch_psd(std::span<const double> x, double fs, const WelchSettings& s) {
   return p;
 }
 
+void add_white_noise_floor(Psd& psd, double sigma, double sample_rate) {
+  if (!(sigma >= 0.0) || !(sample_rate > 0.0))
+    throw std::invalid_argument("add_white_noise_floor: need sigma >= 0 and sample_rate > 0");
+  const double level = 2.0 * sigma * sigma / sample_rate;
+  const std::size_t n = psd.density.size();
+  // Bin 0 is left alone: welch_psd removes each segment's mean, and no band holds it. The
+  // last bin of an even segment (f_s / 2) is not doubled by welch_psd's folding.
+  for (std::size_t b = 1; b < n; ++b) {
+    const bool nyquist =
+        b + 1 == n && std::abs(psd.frequency[b] - 0.5 * sample_rate) < 1e-9 * sample_rate;
+    psd.density[b] += nyquist ? 0.5 * level : level;
+  }
+}
+
 std::vector<Band> make_bands(const Psd& psd, BandKind kind, double f_min, double f_max,
                              double band_hz) {
   if (!(f_max > f_min) || !(f_min >= 0.0))

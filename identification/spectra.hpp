@@ -41,6 +41,11 @@ struct Psd {
 
 // Throws std::invalid_argument when fewer samples than one segment (or a segment < 8 samples).
 Psd welch_psd(std::span<const double> samples, double sample_rate, const WelchSettings& s);
+// Adds the expected one-sided density of white noise of standard deviation sigma sampled at
+// sample_rate: 2 sigma^2 / f_s (sigma^2 / f_s at f_s / 2, as welch_psd folds it; bin 0, whose
+// segment means welch_psd removes, unchanged; Bendat & Piersol, Random Data, 4th ed. 2010,
+// §5.2). A sensor's noise floor in a model spectrum.
+void add_white_noise_floor(Psd& psd, double sigma, double sample_rate);
 
 enum class BandKind { kLogPsd, kThirdOctave };
 

@@ -109,6 +109,12 @@ TEST_CASE("railflex identify rejects bad input before fitting") {
   CHECK_THAT(r.err, Contains("--sigma"));
   r = run_cli(base + cz + "--sigma -1");
   CHECK(r.code == 2);
+  r = run_cli(base + cz + "--residual psd --noise-floor 3x");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--noise-floor 3x") && Contains("percentage"));
+  r = run_cli(base + cz + "--noise-floor 3%");  // time residuals carry their noise in --sigma
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--noise-floor") && Contains("spectral"));
   r = run_cli(base + cz + "--max-iterations 0");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("--max-iterations"));

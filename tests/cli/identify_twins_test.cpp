@@ -67,7 +67,8 @@ TEST_CASE(
     "[.][slow]") {
   // The FE track under the German low-disturbance spectrum: the record with the phases of seed
   // 7, the fit with those of the case's seed 2016 (the irregularity is not known to the fit, only
-  // its spectrum); log-PSD bands of 20 Hz from 20 to 1000 Hz of 0.9 s, 0.1 s Hann segments.
+  // its spectrum); log-PSD bands of 20 Hz from 20 to 1000 Hz of 0.9 s, 0.1 s Hann segments; the
+  // record's 3 % sensor noise is known to the fit as its noise floor.
   const std::string kase = std::string(RAILFLEX_SOURCE_DIR) + "/cases/paper/psd-300-model1.toml";
   const auto rec = scratch_file("psd_twin.csv");
   auto r = run_cli("synth " + kase +
@@ -79,7 +80,8 @@ TEST_CASE(
   const auto out = scratch_file("psd_twin");
   r = run_cli("identify " + kase + " --measured " + rec.string() +
               " --channel ab1l_acc_z --channel ab1r_acc_z --residual psd --f-min 20 --f-max 1000"
-              " --band-hz 20 --segment 0.1 --param track.pad.kz=5e7 --param track.ballast.kz=1.2e8"
+              " --band-hz 20 --segment 0.1 --noise-floor 3% --param track.pad.kz=5e7"
+              " --param track.ballast.kz=1.2e8"
               " --rtol 1e-6 --atol 1e-9 --jobs 2 --out " +
               out.string());
   INFO(r.out << r.err);

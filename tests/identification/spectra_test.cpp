@@ -2,6 +2,7 @@
 // against Parseval's theorem, white noise of known variance and a Monte-Carlo scatter.
 #include "identification/spectra.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -97,4 +98,61 @@ TEST_CASE("1/3-octave bands follow the base-10 series and sum the band power") {
   // The 1 kHz band holds the sinusoid's mean square 1/2: 10 log10(0.5) = -3.01 dB (the Hann
   // leakage outside 890-1122 Hz is < 1e-6 of it).
   CHECK_THAT(v[3], WithinAbs(10.0 * std::log10(0.5), 1e-4));
+}
+
+TEST_CASE("a model spectrum with the sensor's noise floor matches a noisy record's bands") {
+  // A record: a 130 Hz sinusoid of amplitude 1 plus white noise of sigma 0.05 (2000 Hz, 1 s).
+  // The model: the sinusoid alone. Without a floor its log-PSD lies decades below the record
+  // away from 130 Hz; with the white-noise floor 2 sigma^2 / fs every band agrees within the
+  // chi-square model (band_value_sigma): reduced chi-square near 1, mean residual near 0.
+  const double fs = 2000.0, sigma = 0.05;
+  std::vector<double> clean(2000), noisy(2000);
+  const auto noise = white(2000, sigma, 11);
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    clean[i] = std::sin(2 * M_PI * 130.0 * static_cast<double>(i) / fs);
+    noisy[i] = clean[i] + noise[i];
+  }
+  const id::WelchSettings w{0.1, 0.5};
+  const auto measured = id::welch_psd(noisy, fs, w);
+  const auto bands = id::make_bands(measured, id::BandKind::kLogPsd, 20.0, 980.0, 20.0);
+  std::vector<double> m(bands.size()), without(bands.size()), with(bands.size());
+  id::band_values(measured, bands, id::BandKind::kLogPsd, m);
+  auto model = id::welch_psd(clean, fs, w);
+  id::band_values(model, bands, id::BandKind::kLogPsd, without);
+  id::add_white_noise_floor(model, sigma, fs);
+  id::band_values(model, bands, id::BandKind::kLogPsd, with);
+  double chi2_with = 0.0, chi2_without = 0.0, mean_with = 0.0;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const double s = id::band_value_sigma(bands[b], id::BandKind::kLogPsd);
+    const double r_with = (with[b] - m[b]) / s, r_without = (without[b] - m[b]) / s;
+    chi2_with += r_with * r_with, chi2_without += r_without * r_without, mean_with += r_with;
+  }
+  const auto n = static_cast<double>(bands.size());
+  chi2_with /= n, chi2_without /= n, mean_with /= n;
+  INFO("reduced chi-square with the floor " << chi2_with << ", without " << chi2_without
+                                            << "; mean residual " << mean_with);
+  REQUIRE(bands.size() == 48);
+  // 48 bands: the reduced chi-square of independent unit residuals scatters by sqrt(2 / 48) =
+  // 0.2; 3 of those either side (the bands' bins overlap through the Hann window: a little more).
+  CHECK_THAT(chi2_with, WithinAbs(1.0, 0.6));
+  // The mean of 48 unit residuals: 1 / sqrt(48) = 0.14 standard deviation; the log of a chi-square
+  // variate is biased low by about 1 / (nu ln 10) ~ 0.01 in log10 (0.1 of a band's sigma): 0.5.
+  CHECK_THAT(mean_with, WithinAbs(0.0, 0.5));
+  CHECK(chi2_without > 100.0);  // the floor is what reconciles the two spectra
+}
+
+TEST_CASE("the white-noise floor is 2 sigma^2 / fs inside and sigma^2 / fs at fs / 2") {
+  // Against the Welch estimate of white noise itself (the folding of welch_psd), averaged over
+  // many segments, at f_s / 2 and inside; bin 0 (segment means removed) is left alone.
+  const double fs = 1000.0, sigma = 0.3;
+  const auto x = white(1000000, sigma, 21);
+  const auto p = id::welch_psd(x, fs, {0.02, 0.5});
+  id::Psd zero = p;
+  std::fill(zero.density.begin(), zero.density.end(), 0.0);
+  id::add_white_noise_floor(zero, sigma, fs);
+  // K_eff ~ 9.5e4 segments: a bin's relative scatter ~ 1 / sqrt(K_eff) = 0.3 %; 2 % margin.
+  CHECK(zero.density.front() == 0.0);
+  CHECK_THAT(zero.density.back(), WithinRel(p.density.back(), 0.02));
+  CHECK_THAT(zero.density[5], WithinRel(p.density[5], 0.02));
+  CHECK_THROWS_AS(id::add_white_noise_floor(zero, -1.0, fs), std::invalid_argument);
 }
