@@ -81,16 +81,22 @@ ExperimentResiduals::ExperimentResiduals(Experiment experiment, ResidualKind kin
       } catch (const std::invalid_argument& err) {
         throw InputError(fmt::format("{}: channel {}: {}", e_.label, e_.channels[k], err.what()));
       }
-      std::vector<double> v(bands_.size());
+      std::vector<double> v(bands_.size()), floor(bands_.size(), -1e300);
       band_values(psd, bands_, bk, v);
+      if (!e_.noise_floor.empty() && e_.noise_floor[k] > 0.0) {
+        Psd only_floor = psd;
+        std::fill(only_floor.density.begin(), only_floor.density.end(), 0.0);
+        add_white_noise_floor(only_floor, e_.noise_floor[k], sample_rate_);
+        band_values(only_floor, bands_, bk, floor);
+      }
       for (std::size_t b = 0; b < bands_.size(); ++b) {
         if (!std::isfinite(v[b]))
           throw InputError(
               fmt::format("{}: channel {} has no power in the band {:.4g}-{:.4g} Hz (log of zero)",
                           e_.label, e_.channels[k], bands_[b].f_lo, bands_[b].f_hi));
         target_.push_back(v[b]);
-        scale_.push_back(band_value_sigma(bands_[b], bk) *
-                         (spectral_.model_scatter ? M_SQRT2 : 1.0));
+        scale_.push_back(
+            band_residual_sigma(bands_[b], bk, v[b], floor[b], spectral_.model_scatter));
       }
     }
   }

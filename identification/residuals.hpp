@@ -6,7 +6,8 @@
 //   - by 1/3-octave band levels: r = (L_sim,b - L_meas,b) / s_b [dB];
 // s_b from the chi-square model of a Welch estimate (identification/spectra.hpp): the measured
 // band's scatter and, when the simulation is itself a random realisation (an irregularity
-// whose phases the fit does not know), the simulated band's, s_b^2 = s_meas^2 + s_sim^2.
+// whose phases the fit does not know), the simulated band's, s_b^2 = s_meas^2 + s_sim^2, in the
+// share of the band above a given sensor-noise floor (band_residual_sigma).
 // A joint fit concatenates the experiments' residuals (JointResiduals).
 
 #include <deque>
@@ -31,7 +32,8 @@ struct SpectralOptions {
   double f_min = 20.0, f_max = 2000.0;  // Hz
   double band_hz = 20.0;                // kLogPsd band width [Hz]
   // The simulation is a random realisation too (its band values scatter like the measured
-  // ones): s_b^2 = 2 s_meas^2. false: the model's spectrum is taken as exact.
+  // ones): s_b^2 = 2 s_meas^2, less where a noise floor makes up part of the band
+  // (band_residual_sigma). false: the model's spectrum is taken as exact.
   bool model_scatter = true;
 };
 

@@ -153,4 +153,14 @@ double band_value_sigma(const Band& band, BandKind kind) {
   return kind == BandKind::kLogPsd ? sigma_log10 : 10.0 * sigma_log10;
 }
 
+double band_residual_sigma(const Band& band, BandKind kind, double measured_value,
+                           double floor_value, bool model_scatter) {
+  const double s = band_value_sigma(band, kind);
+  if (!model_scatter) return s;
+  const double per_decade = kind == BandKind::kLogPsd ? 1.0 : 10.0;  // log10 or dB
+  const double share =
+      std::clamp(1.0 - std::pow(10.0, (floor_value - measured_value) / per_decade), 0.0, 1.0);
+  return s * std::sqrt(1.0 + share * share);
+}
+
 }  // namespace railflex::identification

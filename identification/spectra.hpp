@@ -70,4 +70,12 @@ void band_values(const Psd& psd, const std::vector<Band>& bands, BandKind kind,
 // Standard deviation of a band value (log10 units or dB) from the chi-square model.
 double band_value_sigma(const Band& band, BandKind kind);
 
+// Standard deviation of a residual (simulated - measured band value): the measured band's
+// scatter s, and, when the simulation is itself a random realisation (model_scatter), its own
+// scatter in the share of the band that is not a known noise floor (the floor added to the
+// simulated PSD is an expectation): s sqrt(1 + share^2), share = 1 - floor / measured in power.
+// floor_value: the floor's band value (-inf or a huge negative number: no floor, share 1).
+double band_residual_sigma(const Band& band, BandKind kind, double measured_value,
+                           double floor_value, bool model_scatter);
+
 }  // namespace railflex::identification

@@ -156,3 +156,54 @@ TEST_CASE("the white-noise floor is 2 sigma^2 / fs inside and sigma^2 / fs at fs
   CHECK_THAT(zero.density[5], WithinRel(p.density[5], 0.02));
   CHECK_THROWS_AS(id::add_white_noise_floor(zero, -1.0, fs), std::invalid_argument);
 }
+
+TEST_CASE("a residual's sigma counts the simulation's scatter only above the noise floor") {
+  // Monte-Carlo of the twin set-up: the record is one random signal (white, sigma_s = 1) plus
+  // sensor noise (sigma_n = 1); the model is another realisation of the signal plus the noise's
+  // expected floor. Half of each band's power is the floor (share 0.5), so the residual's
+  // scatter is s sqrt(1 + 0.25), s the measured band's; without a floor it would be s sqrt(2).
+  const double fs = 2000.0;
+  const int runs = 400;
+  std::vector<id::Band> bands;
+  std::vector<double> sum, sum2, modelled;
+  for (int r = 0; r < runs; ++r) {
+    const auto signal_a = white(2000, 1.0, 1000 + r), noise = white(2000, 1.0, 5000 + r);
+    const auto signal_b = white(2000, 1.0, 9000 + r);
+    std::vector<double> rec(2000);
+    for (std::size_t i = 0; i < rec.size(); ++i) rec[i] = signal_a[i] + noise[i];
+    const auto pm = id::welch_psd(rec, fs, {0.1, 0.5});
+    auto ps = id::welch_psd(signal_b, fs, {0.1, 0.5});
+    id::add_white_noise_floor(ps, 1.0, fs);
+    if (r == 0) {
+      bands = id::make_bands(pm, id::BandKind::kLogPsd, 100.0, 900.0, 50.0);
+      sum.assign(bands.size(), 0.0), sum2.assign(bands.size(), 0.0);
+    }
+    std::vector<double> vm(bands.size()), vs(bands.size());
+    id::band_values(pm, bands, id::BandKind::kLogPsd, vm);
+    id::band_values(ps, bands, id::BandKind::kLogPsd, vs);
+    for (std::size_t b = 0; b < bands.size(); ++b) {
+      const double d = vs[b] - vm[b];
+      sum[b] += d, sum2[b] += d * d;
+    }
+  }
+  // The floor's band value and the measured one's expectation (twice the floor).
+  const double floor = std::log10(2.0 / fs), measured = std::log10(4.0 / fs);
+  double ratio = 0.0, ratio_no_floor = 0.0;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const double m = sum[b] / runs, sd = std::sqrt(sum2[b] / runs - m * m);
+    const auto n = static_cast<double>(bands.size());
+    ratio +=
+        sd / id::band_residual_sigma(bands[b], id::BandKind::kLogPsd, measured, floor, true) / n;
+    ratio_no_floor +=
+        sd / id::band_residual_sigma(bands[b], id::BandKind::kLogPsd, measured, -1e300, true) / n;
+  }
+  INFO("measured / modelled scatter " << ratio << " (without the floor's share: " << ratio_no_floor
+                                      << ")");
+  // As the band-scatter test above (4 %: the chi-square model's approximation of correlated
+  // bins), plus the linearisation of log10(signal + floor) in the signal's scatter: 5 %.
+  CHECK_THAT(ratio, WithinAbs(1.0, 0.05));
+  // The full sqrt(2) would overstate it by sqrt(2 / 1.25) = 1.26.
+  CHECK(ratio_no_floor < 0.9);
+  CHECK_THAT(id::band_residual_sigma(bands[0], id::BandKind::kLogPsd, measured, floor, false),
+             WithinRel(id::band_value_sigma(bands[0], id::BandKind::kLogPsd), 1e-15));
+}
