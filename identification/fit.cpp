@@ -357,11 +357,23 @@ class Monitor final : public ceres::IterationCallback {
       o_.progress({s.iteration, s.cost, result_.simulations, step_sigma, elapsed, eta,
                    s.step_is_successful});
     const bool converged = std::isfinite(step_sigma) && step_sigma < o_.step_tolerance_sigma;
-    // A rejected step that the quadratic model expected to gain only 1/2 (10 tol)^2 of cost: the
-    // simulations' noise in the cost exceeds what is left to gain.
-    const bool noise_limited = s.iteration > 0 && !s.step_is_successful &&
-                               std::isfinite(step_sigma) &&
-                               step_sigma < 10.0 * o_.step_tolerance_sigma;
+    // A rejected step when the quadratic model expected to gain only 1/2 (10 tol)^2 of cost,
+    // or when the step's cost change missed the model's prediction by more than the whole
+    // Gauss-Newton step could still gain (1/2 step^2 in cost units, with the chi-square scale
+    // when sigma is unknown): the simulations' noise in the cost exceeds what is left to gain.
+    bool noise_limited = false;
+    if (s.iteration > 0 && !s.step_is_successful && std::isfinite(step_sigma)) {
+      const double chi2_scale =
+          o_.sigma_known ? 1.0 : reduced_chi2_of(e_.last_jacobian_r(), e_.model_size(), p);
+      const double gain_left = 0.5 * step_sigma * step_sigma * chi2_scale;
+      const double predicted =
+          s.relative_decrease != 0.0 ? s.cost_change / s.relative_decrease : 0.0;
+      const double miss = std::abs(s.cost_change - predicted);
+      // (A step whose simulation failed has the cost DBL_MAX: its change says nothing of noise.)
+      const bool evaluated = std::abs(s.cost_change) < 0.5 * std::numeric_limits<double>::max();
+      noise_limited = step_sigma < 10.0 * o_.step_tolerance_sigma ||
+                      (evaluated && std::isfinite(miss) && miss > gain_left);
+    }
     if (converged || noise_limited) {
       converged_ = true;
       noise_limited_ = !converged;

@@ -94,8 +94,10 @@ struct FitProgress {
 // Stopping: the fit has converged when the Gauss–Newton step from the current point is below
 // step_tolerance_sigma standard errors in every parameter (further iterations would move the
 // estimate by less than that fraction of its uncertainty), when a step is rejected although the
-// Gauss–Newton step is below 10 step_tolerance_sigma (the simulations' noise in the cost then
-// exceeds the gain left), or when Ceres' own tolerances are met.
+// Gauss–Newton step is below 10 step_tolerance_sigma or its cost change missed the quadratic
+// model's prediction by more than the whole Gauss–Newton step could still gain (the
+// simulations' noise in the cost then exceeds the gain left), or when Ceres' own tolerances are
+// met.
 struct FitOptions {
   int max_iterations = 30;
   double step_tolerance_sigma = 0.02;

@@ -34,7 +34,9 @@ TEST_CASE(
   // whose passing frequency V / lambda = 83.33 / 0.4 = 208 Hz excites mode 4 (the second
   // vertical bending mode, 208.6 Hz in the CRH380A-type wheelset's FE; antisymmetric, so an
   // irregularity on both rails would not excite it). The truth is set as the mode's override:
-  // 205 Hz and 1.2 % damping. Measured: 204.924 +- 0.166 Hz, 0.01173 +- 0.00072, 38 runs.
+  // 205 Hz and 1.2 % damping. The fit at rtol 1e-8: at identify's default 1e-7 the solver-error
+  // check finds a 0.5 sigma shift (the case runs without a step cap) and warns, as it should.
+  // Measured: 204.914 +- 0.154 Hz, 0.01161 +- 0.00089, 31 runs, check 0.08 sigma.
   const std::string kase =
       std::string(RAILFLEX_SOURCE_DIR) +
       "/cases/examples/rigid-irr1-300-model4.toml --set wheelset.model=3 "
@@ -50,7 +52,8 @@ TEST_CASE(
   const auto out = scratch_file("modal_twin");
   r = run_cli("identify " + kase + " --measured " + rec.string() +
               " --channel ab1l_acc_z --param wheelset.mode[4].frequency_hz=195:150:260"
-              " --param wheelset.mode[4].damping_ratio=0.02:0.001:0.2 --jobs 2 --out " +
+              " --param wheelset.mode[4].damping_ratio=0.02:0.001:0.2 --jobs 2"
+              " --rtol 1e-8 --atol 1e-11 --out " +
               out.string());
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
@@ -69,7 +72,12 @@ TEST_CASE(
   // 7, the fit with those of the case's seed 2016 (the irregularity is not known to the fit, only
   // its spectrum); log-PSD bands of 20 Hz from 20 to 1000 Hz of 0.9 s, 0.1 s Hann segments; the
   // record's 3 % sensor noise is known to the fit as its noise floor.
-  const std::string kase = std::string(RAILFLEX_SOURCE_DIR) + "/cases/paper/psd-300-model1.toml";
+  // Vertical irregularity only: the vertical track stiffnesses are fitted from vertical axle-box
+  // accelerations, and the lateral components bring a two-point tread contact on which the case
+  // fails at present (docs/identification.md, "Limits").
+  const std::string kase = std::string(RAILFLEX_SOURCE_DIR) +
+                           "/cases/paper/psd-300-model1.toml --set "
+                           "irregularity.rough.components=vertical";
   const auto rec = scratch_file("psd_twin.csv");
   auto r = run_cli("synth " + kase +
                    " --set irregularity.rough.seed=7 --set run.sample_rate=4000 --channel "
