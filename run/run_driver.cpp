@@ -233,6 +233,7 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
     io::write_csv_header(out, header);
   }
 
+  io::CsvRowBuffer rows(out);
   RunningStatistics running(nc);
   std::vector<double> channels(nc), row(nc + 1),
       initial(nc, std::numeric_limits<double>::quiet_NaN());
@@ -240,6 +241,7 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   long steps = 0;
   const auto wall0 = Clock::now();
   auto last_flush = wall0, last_progress = wall0;
+  int calls_since_clock = 0;
   const double t_stat = t0 + o.transient * (1.0 - 1e-12);
 
   auto progress_line = [&](double t, bool final_line) {
@@ -263,7 +265,7 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
       if (rep.samples == 0) initial = channels;
       row[0] = t;
       std::copy(channels.begin(), channels.end(), row.begin() + 1);
-      io::write_csv_row(out, row);
+      rows.add(row);
       if (o.on_sample) o.on_sample(t, channels);
       ++rep.samples;
       rep.t_reached = t;
@@ -278,8 +280,13 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
         return false;
       }
     }
+    // The clock every 64 calls only: reading it may be a system call (~1.5 us on virtual
+    // machines without a vDSO clock), and the observer runs at every step and sample.
+    if (++calls_since_clock < 64) return true;
+    calls_since_clock = 0;
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_flush).count() >= o.flush_interval_s) {
+      rows.flush();
       out.flush();
       last_flush = now;
     }
@@ -351,6 +358,7 @@ RunReport run_simulation(model::DaeSystem& system, solvers::Integrator& integrat
   }
   summary["inputs"] = inputs_json(o.inputs);
 
+  rows.flush();
   out.flush();
   const bool written = static_cast<bool>(out);
   out.close();
