@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/common/errors.hpp"
 
@@ -81,13 +82,15 @@ ExperimentResiduals::ExperimentResiduals(Experiment experiment, ResidualKind kin
       } catch (const std::invalid_argument& err) {
         throw InputError(fmt::format("{}: channel {}: {}", e_.label, e_.channels[k], err.what()));
       }
-      std::vector<double> v(bands_.size()), floor(bands_.size(), -1e300);
+      // The floor's band values; -inf: no floor (the whole band scatters in the simulation).
+      std::vector<double> v(bands_.size()),
+          floor_values(bands_.size(), -std::numeric_limits<double>::infinity());
       band_values(psd, bands_, bk, v);
       if (!e_.noise_floor.empty() && e_.noise_floor[k] > 0.0) {
         Psd only_floor = psd;
         std::fill(only_floor.density.begin(), only_floor.density.end(), 0.0);
         add_white_noise_floor(only_floor, e_.noise_floor[k], sample_rate_);
-        band_values(only_floor, bands_, bk, floor);
+        band_values(only_floor, bands_, bk, floor_values);
       }
       for (std::size_t b = 0; b < bands_.size(); ++b) {
         if (!std::isfinite(v[b]))
@@ -96,7 +99,7 @@ ExperimentResiduals::ExperimentResiduals(Experiment experiment, ResidualKind kin
                           e_.label, e_.channels[k], bands_[b].f_lo, bands_[b].f_hi));
         target_.push_back(v[b]);
         scale_.push_back(
-            band_residual_sigma(bands_[b], bk, v[b], floor[b], spectral_.model_scatter));
+            band_residual_sigma(bands_[b], bk, v[b], floor_values[b], spectral_.model_scatter));
       }
     }
   }

@@ -74,7 +74,7 @@ double band_value_sigma(const Band& band, BandKind kind);
 // scatter s, and, when the simulation is itself a random realisation (model_scatter), its own
 // scatter in the share of the band that is not a known noise floor (the floor added to the
 // simulated PSD is an expectation): s sqrt(1 + share^2), share = 1 - floor / measured in power.
-// floor_value: the floor's band value (-inf or a huge negative number: no floor, share 1).
+// floor_value: the floor's band value (-inf: no floor, share 1).
 double band_residual_sigma(const Band& band, BandKind kind, double measured_value,
                            double floor_value, bool model_scatter);
 

@@ -332,4 +332,3 @@ TEST_CASE("the solver-error check measures the bias that a tolerance leaves in t
     CHECK(c.warning == (tol == 1e-5));  // 1e-5: many sigma; 1e-8: ~1e-3 sigma
   }
 }
-

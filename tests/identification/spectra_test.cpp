@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace id = railflex::identification;
@@ -194,8 +195,10 @@ TEST_CASE("a residual's sigma counts the simulation's scatter only above the noi
     const auto n = static_cast<double>(bands.size());
     ratio +=
         sd / id::band_residual_sigma(bands[b], id::BandKind::kLogPsd, measured, floor, true) / n;
-    ratio_no_floor +=
-        sd / id::band_residual_sigma(bands[b], id::BandKind::kLogPsd, measured, -1e300, true) / n;
+    ratio_no_floor += sd /
+                      id::band_residual_sigma(bands[b], id::BandKind::kLogPsd, measured,
+                                              -std::numeric_limits<double>::infinity(), true) /
+                      n;
   }
   INFO("measured / modelled scatter " << ratio << " (without the floor's share: " << ratio_no_floor
                                       << ")");
