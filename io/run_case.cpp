@@ -191,6 +191,7 @@ void read_contact(CaseFile& file, const fs::path& base, RunCase& rc) {
   c.tangential = t.get<bool>("tangential");
   c.second_point_gap = t.get<double>("second_point_gap");
   c.rail_load_patch = t.get<double>("rail_load_patch");
+  c.rail_torque_patch = t.get<double>("rail_torque_patch");
   c.friction = t.get<double>("friction");
   c.youngs_modulus = t.get<double>("youngs_modulus");
   c.poisson_ratio = t.get<double>("poisson_ratio");

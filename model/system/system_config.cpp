@@ -53,6 +53,8 @@ void validate(const SystemConfig& c) {
         "contact.friction must be > 0 (for no tangential forces set contact.tangential = false)");
   if (!(c.contact.second_point_gap > 0)) throw InputError("contact.second_point_gap must be > 0 m");
   if (!(c.contact.rail_load_patch >= 0)) throw InputError("contact.rail_load_patch must be >= 0 m");
+  if (!(c.contact.rail_torque_patch >= 0))
+    throw InputError("contact.rail_torque_patch must be >= 0 m");
 }
 
 }  // namespace railflex::model

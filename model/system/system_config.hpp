@@ -95,6 +95,14 @@ struct ContactConfig {
   // rail elements are used. CHOSEN 5 mm, about the longitudinal semi-axis of the paper
   // cases' 68.7 kN wheel on S1002/60E1 (5.8 mm, `railflex patch --preset crh`).
   double rail_load_patch = 0.005;
+  // FE track: half-length [m] over which the torque M_x of a wheel's rail load is spread, with
+  // the same Hertz weight and the double-averaged compliance (TrackModel::set_torque_patch,
+  // docs/track.md "Torque patch"); values below rail_load_patch mean the load patch. CHOSEN
+  // 20 mm: it smooths the torque's nodal loads as a wheel crosses a rail node (Model IV sleeper
+  // case: 20 % less CPU time), while the warping rail's twist varies on its warping length
+  // 1/lambda = 0.15 m and on torsional wavelengths >= 0.66 m up to 2 kHz, which the patch's
+  // weight filters by (k a)^2/10 <= 0.4 %.
+  double rail_torque_patch = 0.02;
   // Jacobian pattern of a frozen extra point: true reserves its full block (window coupling
   // included), so a switch never changes the pattern; false reserves only its diagonal and a
   // switch rebuilds the pattern (pattern_revision() + 1). Measured on the 60-sleeper FE

@@ -26,7 +26,9 @@ std::unique_ptr<TrackModel> make_track(const SystemConfig& c, const TrackWindowS
   // file's half_spacing serves track-only studies.
   p.rail_half_spacing = coupled_rail_axis(c).y;
   if (window.moving()) p.ends.length = c.track.window_end_zone;
-  return std::make_unique<TrackModel>(p);
+  auto track = std::make_unique<TrackModel>(p);
+  track->set_torque_patch(c.contact.rail_torque_patch);
+  return track;
 }
 
 std::array<double, kWheelsets> wheelset_start_x(const SystemConfig& c, const Vehicle& vehicle) {

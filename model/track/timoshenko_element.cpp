@@ -294,16 +294,19 @@ Eigen::Vector4d VlasovElement::bubble_mass(double a) const {
   return acc;
 }
 
-TorsionBubble VlasovElement::bubble(double a) const noexcept {
+namespace {
+// Cubic Hermite interpolation of a table of g and dg/da on [0, length] (n intervals).
+TorsionBubble hermite_table(const std::vector<double>& g, const std::vector<double>& dg,
+                            double length, double a) noexcept {
   TorsionBubble out;
-  const int n = static_cast<int>(table_g_.size()) - 1;
+  const int n = static_cast<int>(g.size()) - 1;
   if (n < 1) return out;
-  const double h = length_ / n, u = std::clamp(a / h, 0.0, double(n));
+  const double h = length / n, u = std::clamp(a / h, 0.0, double(n));
   const int i = std::min(static_cast<int>(u), n - 1);
   const double t = u - i, t2 = t * t, t3 = t2 * t;
   const auto si = static_cast<std::size_t>(i);
-  const double g0 = table_g_[si], g1 = table_g_[si + 1];
-  const double d0 = h * table_dg_[si], d1 = h * table_dg_[si + 1];
+  const double g0 = g[si], g1 = g[si + 1];
+  const double d0 = h * dg[si], d1 = h * dg[si + 1];
   out.g = (2 * t3 - 3 * t2 + 1) * g0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * g1 +
           (t3 - t2) * d1;
   out.dg_da = ((6 * t2 - 6 * t) * g0 + (3 * t2 - 4 * t + 1) * d0 + (-6 * t2 + 6 * t) * g1 +
@@ -311,6 +314,99 @@ TorsionBubble VlasovElement::bubble(double a) const noexcept {
               h;
   out.rate = 0.5 * out.dg_da;
   return out;
+}
+
+// Gauss-Legendre nodes and weights on [0, 1].
+template <int N>
+struct GaussRule {
+  double x[N], w[N];
+};
+const GaussRule<8>& gauss8() {
+  static const GaussRule<8> r = [] {
+    // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
+    const double xs[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                          0.9602898564975363};
+    const double ws[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                          0.1012285362903763};
+    GaussRule<8> g{};
+    for (int i = 0; i < 4; ++i) {
+      g.x[3 - i] = 0.5 * (1.0 - xs[i]), g.w[3 - i] = 0.5 * ws[i];
+      g.x[4 + i] = 0.5 * (1.0 + xs[i]), g.w[4 + i] = 0.5 * ws[i];
+    }
+    return g;
+  }();
+  return r;
+}
+}  // namespace
+
+TorsionBubble VlasovElement::bubble(double a) const noexcept {
+  return hermite_table(table_g_, table_dg_, length_, a);
+}
+
+double VlasovElement::patch_compliance(double c, double eps) const {
+  const double l = length_;
+  if (!(eps > 0.0)) return exact_compliance(c);
+  const GaussRule<8>& g = gauss8();
+  auto kernel = [&](double r) { return 0.75 / eps * std::max(0.0, 1.0 - r * r / (eps * eps)); };
+  double total = 0.0;
+  // The parts of [c - eps, c + eps] in this element and its neighbours, in each one's local
+  // coordinates: [lo, hi] with the patch centre at local `centre`.
+  for (int side = -1; side <= 1; ++side) {
+    const double centre = c - side * l;
+    const double lo = std::max(0.0, centre - eps), hi = std::min(l, centre + eps);
+    if (!(hi > lo)) continue;
+    for (int j = 0; j < 8; ++j) {
+      const double s = lo + (hi - lo) * g.x[j], ws = (hi - lo) * g.w[j] * kernel(s - centre);
+      if (!(s > 1e-9 * l && s < (1 - 1e-9) * l)) continue;
+      const VlasovBasis b1 = vlasov_basis(s_, s), b2 = vlasov_basis(s_, l - s);
+      const Eigen::Matrix2d k = b1.k.block<2, 2>(2, 2) + b2.k.block<2, 2>(0, 0);
+      const Eigen::Vector2d u = k.inverse().col(0);
+      Eigen::Vector4d n, dn;
+      double inner = 0.0;
+      // [lo, s] on the sub-element [0, s], [s, hi] on [s, L]: smooth integrands.
+      for (int piece = 0; piece < 2; ++piece) {
+        const double a = piece == 0 ? lo : s, b = piece == 0 ? s : hi;
+        if (!(b > a)) continue;
+        for (int i = 0; i < 8; ++i) {
+          const double r = a + (b - a) * g.x[i], wr = (b - a) * g.w[i] * kernel(r - centre);
+          if (piece == 0) {
+            basis_shape(b1.hermite, b1.coeff, lambda_ * s, s, r / s, n, dn);
+            inner += wr * (n(2) * u(0) + n(3) * u(1));
+          } else {
+            basis_shape(b2.hermite, b2.coeff, lambda_ * (l - s), l - s, (r - s) / (l - s), n, dn);
+            inner += wr * (n(0) * u(0) + n(1) * u(1));
+          }
+        }
+      }
+      total += ws * inner;
+    }
+  }
+  return total;
+}
+
+void VlasovElement::tabulate_patch(double eps) {
+  patch_ = eps > 0.0 ? std::min(eps, 0.5 * length_) : 0.0;
+  patch_g_.clear(), patch_dg_.clear();
+  if (patch_ == 0.0) return;
+  const int n = static_cast<int>(table_g_.size()) - 1;
+  const double h = length_ / n, fd = 1e-6 * length_;
+  patch_g_.resize(static_cast<std::size_t>(n) + 1);
+  patch_dg_.resize(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    patch_g_[si] = patch_compliance(i * h, patch_);
+    // D(c) = D(L - c) (a symmetric element) and D is periodic in the element (elements
+    // alike), so dD/dc = 0 at the nodes.
+    patch_dg_[si] =
+        i == 0 || i == n
+            ? 0.0
+            : (patch_compliance(i * h + fd, patch_) - patch_compliance(i * h - fd, patch_)) /
+                  (2 * fd);
+  }
+}
+
+TorsionBubble VlasovElement::patch_bubble(double c) const noexcept {
+  return hermite_table(patch_g_, patch_dg_, length_, c);
 }
 
 }  // namespace railflex::model

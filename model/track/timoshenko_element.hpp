@@ -122,6 +122,19 @@ class VlasovElement {
   // The bubble's mass coupling P(a) = int (rho I_p n^T phi_b + rho I_w n'^T phi_b') dx for a unit
   // torque at a (as bending_bubble_mass; composite 4-point Gauss, 4 panels per sub-element).
   Eigen::Vector4d bubble_mass(double a) const;
+  // A torque spread over [c - eps, c + eps] as the Hertz line load k(r) = 3/(4 eps)
+  // (1 - r^2/eps^2), its twist read with the same weight: the compliance is the double average
+  // D(c) = sum over elements e of int_e int_e k(r - c) k(s - c) G_e(r, s) dr ds (the elements
+  // alike; a patch over a node loads and reads the element on either side; the held elements
+  // do not couple). patch_compliance computes it directly (c in [0, L], eps <= L / 2): the inner
+  // integral exactly, split at the source point where G_e has its third-derivative jump, the
+  // outer by 8-point Gauss (the averaged field is smooth inside each part).
+  double patch_compliance(double c, double eps) const;
+  // Tabulates patch_compliance for eps (0: none) with its slope on the bubble table's grid;
+  // patch_bubble(c) interpolates it by cubic Hermite (rate = dD/dc / 2, as for a point).
+  void tabulate_patch(double eps);
+  double patch() const { return patch_; }
+  TorsionBubble patch_bubble(double c) const noexcept;
 
  private:
   TorsionSection s_;
@@ -130,6 +143,8 @@ class VlasovElement {
   Eigen::Matrix4d coeff_ = Eigen::Matrix4d::Zero();  // n_j(xi) = sum_k basis_k(xi) coeff_(k, j)
   Eigen::Matrix4d k_ = Eigen::Matrix4d::Zero(), m_ = Eigen::Matrix4d::Zero();
   std::vector<double> table_g_, table_dg_;  // g and dg/da at a = i L / (size - 1)
+  double patch_ = 0.0;
+  std::vector<double> patch_g_, patch_dg_;  // D and dD/dc, same grid
 };
 
 }  // namespace railflex::model

@@ -294,7 +294,8 @@ void hertz_average(double x, double eps, double le, Add&& add) {
 }
 }  // namespace
 
-void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p) const noexcept {
+void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p,
+                         int parts) const noexcept {
   const double le = layout_.element_length();
   Eigen::Vector4d nwv, ntv, nwl, ntl, dwv, dtv, dwl, dtl;
   timoshenko_shape(m_->phi_vertical, le, xi, nwv, ntv);
@@ -308,7 +309,7 @@ void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p) const
   const int o = slot * kRailNodeDofs;  // the element's first node in p
   const std::array<int, 4> lat{o + y, o + ty, o + b + y, o + b + ty},
       vert{o + z, o + tz, o + b + z, o + b + tz};
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 4 && (parts & 1); ++k) {
     p.h(1, lat[k]) += weight * nwl(k);   // v
     p.h(2, vert[k]) += weight * nwv(k);  // w
     p.h(4, vert[k]) -= weight * ntv(k);  // pitch = -dw/dx (rotation about y, z down)
@@ -318,6 +319,7 @@ void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p) const
     p.dh_dx(4, vert[k]) -= weight * dtv(k);
     p.dh_dx(5, lat[k]) += weight * dtl(k);
   }
+  if (!(parts & 2)) return;
   constexpr int twist = static_cast<int>(RailDof::droll_dx);
   Eigen::Vector4d nr, dnr;
   m_->torsion.shape(xi, nr, dnr);
@@ -342,9 +344,10 @@ bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset,
   p.element = e;
   p.xi = std::clamp((x - e * le) / le, 0.0, 1.0);
   p.patch = std::clamp(patch, 0.0, 0.45 * le);
+  p.torque_patch = p.patch > 0.0 ? std::max(p.patch, m_->torsion.patch()) : 0.0;
   // The nodes: those of the element under x and the next (or, at the rail's end, the one
   // before); a patch over a node spans the elements either side of it.
-  const double eps = p.patch;
+  const double eps = p.torque_patch;
   int first = e;
   int straddle = -1;  // the node inside the patch, if any
   if (eps > 0.0) {
@@ -370,16 +373,21 @@ bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset,
   }
   // The load spread over [x - eps, x + eps] as the Hertz line load of a patch of half-length
   // eps, w(s) = 3 / (4 eps) (1 - s^2 / eps^2): h = int w(s) h_point(x + s) ds, by 3-point
-  // Gauss on each side of a node inside the patch (exact: w h_point is of degree 5 there).
-  const double cuts[3] = {x - eps, straddle >= 0 ? straddle * le : x + eps, x + eps};
-  for (int piece = 0; piece < (straddle >= 0 ? 2 : 1); ++piece) {
-    const double a = cuts[piece], b = cuts[piece + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    const int ep = element_of(mid);
-    for (int g = 0; g < 3; ++g) {
-      const double xg = mid + half * kGaussX[g], sg = (xg - x) / eps;
-      const double w = kGaussW[g] * half * 0.75 / eps * (1.0 - sg * sg);
-      point_h(std::clamp((xg - ep * le) / le, 0.0, 1.0), ep - first, w, p);
-    }
+  // Gauss on each side of a node inside the patch (exact for the degree-5 integrand of the
+  // bending rows; for the torsion row's exponential basis the rule's error is about
+  // (lambda eps)^6 / 15750, 3e-10 at 20 mm). The bending rows take the load patch, the torsion
+  // row the torque patch.
+  auto average = [&](double half_length, int parts) {
+    hertz_average(x, half_length, le, [&](double a, double w, int element) {
+      const int ep = std::clamp(element, 0, last_element);  // a part beyond a rail end
+      point_h(std::clamp((a + (element - ep) * le) / le, 0.0, 1.0), ep - first, w, p, parts);
+    });
+  };
+  if (p.torque_patch == p.patch) {
+    average(p.patch, 3);
+  } else {
+    average(p.patch, 1);
+    average(p.torque_patch, 2);
   }
   return true;
 }
@@ -414,45 +422,83 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
       out.inertia(tor[k], 3) += weight * t(k);
     }
   };
-  auto add_at = [&](double a, double weight, int element) {
-    add_inertia(element, weight, m_->inertia_vertical.second(a), m_->inertia_lateral.second(a),
-                m_->inertia_torsion.second(a));
-    auto plane = [&](const BeamPlane& bp, int rw, int rt, double sign) {
-      const ElementBubble b = bending_bubble(bp, le, a);
-      const int r[2] = {rw, rt};
-      const double s[2] = {1.0, sign};
-      for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) {
-          out.c(r[i], r[j]) += weight * s[i] * s[j] * b.g(i, j);
-          out.rate(r[i], r[j]) += weight * s[i] * s[j] * b.rate(i, j);
-        }
-    };
-    plane(m_->vertical, 2, 4, -1.0);
-    plane(m_->lateral, 1, 5, 1.0);
-    const TorsionBubble t = m_->torsion.bubble(a);
-    out.c(3, 3) += weight * t.g;
-    out.rate(3, 3) += weight * t.rate;
+  auto add_at = [&](double a, double weight, int element, int parts) {
+    if (parts & 1) {
+      add_inertia(element, weight, m_->inertia_vertical.second(a), m_->inertia_lateral.second(a),
+                  Eigen::Vector4d::Zero());
+      auto plane = [&](const BeamPlane& bp, int rw, int rt, double sign) {
+        const ElementBubble b = bending_bubble(bp, le, a);
+        const int r[2] = {rw, rt};
+        const double s[2] = {1.0, sign};
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) {
+            out.c(r[i], r[j]) += weight * s[i] * s[j] * b.g(i, j);
+            out.rate(r[i], r[j]) += weight * s[i] * s[j] * b.rate(i, j);
+          }
+      };
+      plane(m_->vertical, 2, 4, -1.0);
+      plane(m_->lateral, 1, 5, 1.0);
+    }
+    if (parts & 2) {
+      const Eigen::Matrix<double, 4, 2> none = Eigen::Matrix<double, 4, 2>::Zero();
+      add_inertia(element, weight, none, none, m_->inertia_torsion.second(a));
+      if (!(parts & 4)) {  // the point compliance, averaged (the load patch's approximation)
+        const TorsionBubble t = m_->torsion.bubble(a);
+        out.c(3, 3) += weight * t.g;
+        out.rate(3, 3) += weight * t.rate;
+      }
+    }
+  };
+  // Over a node the averaged P'' also takes the jump of P' there (nonzero where the bubble
+  // rises linearly from a node, the Timoshenko shear part): weight(node - x) [P'_+ - P'_-].
+  auto add_node_jump = [&](double x, double eps, int parts) {
+    const int near = static_cast<int>(std::lround(x / le));
+    const double s = near * le - x;
+    if (!(std::abs(s) < eps && near > 0 && near < layout_.rail_node_count() - 1)) return;
+    const double w = 0.75 / eps * (1.0 - s * s / (eps * eps));
+    const Eigen::Matrix<double, 4, 2> none = Eigen::Matrix<double, 4, 2>::Zero();
+    const Eigen::Vector4d no_torsion = Eigen::Vector4d::Zero();
+    const bool bend = parts & 1, tors = parts & 2;
+    add_inertia(near, w, bend ? m_->inertia_vertical.d1_start : none,
+                bend ? m_->inertia_lateral.d1_start : none,
+                tors ? m_->inertia_torsion.d1_start : no_torsion);
+    add_inertia(near - 1, -w, bend ? m_->inertia_vertical.d1_end : none,
+                bend ? m_->inertia_lateral.d1_end : none,
+                tors ? m_->inertia_torsion.d1_end : no_torsion);
   };
   const double x = (p.element + p.xi) * le, eps = p.patch;
   if (eps == 0.0) {
-    add_at(p.xi * le, 1.0, p.element);
-  } else {
-    // A patch load: the point quantities averaged with the patch's line load (the elements
-    // alike, so a part beyond a node is the next element's), as the interpolation above.
-    hertz_average(x, eps, le, add_at);
-    // Over a node the averaged P'' also takes the jump of P' there (nonzero where the bubble
-    // rises linearly from a node, the Timoshenko shear part): weight(node - x) [P'_+ - P'_-].
-    const int near = static_cast<int>(std::lround(x / le));
-    const double s = near * le - x;
-    if (std::abs(s) < eps && near > 0 && near < layout_.rail_node_count() - 1) {
-      const double w = 0.75 / eps * (1.0 - s * s / (eps * eps));
-      add_inertia(near, w, m_->inertia_vertical.d1_start, m_->inertia_lateral.d1_start,
-                  m_->inertia_torsion.d1_start);
-      add_inertia(near - 1, -w, m_->inertia_vertical.d1_end, m_->inertia_lateral.d1_end,
-                  m_->inertia_torsion.d1_end);
-    }
+    add_at(p.xi * le, 1.0, p.element, 3);
+    return;
   }
+  // A patch load: the point quantities averaged with the patch's line load (the elements
+  // alike, so a part beyond a node is the next element's), as the interpolation above. The
+  // bilinear compliance of a torque spread wider than the load patch is the double average
+  // (tabulated; the single average of the point compliance misses O((eps lambda)^2) of it).
+  const bool wide_torque = p.torque_patch > eps && m_->torsion.patch() == p.torque_patch;
+  auto add = [&](int parts) {
+    return [&, parts](double a, double w, int element) { add_at(a, w, element, parts); };
+  };
+  if (!wide_torque) {
+    hertz_average(x, eps, le, add(3));
+    add_node_jump(x, eps, 3);
+    return;
+  }
+  hertz_average(x, eps, le, add(1));
+  add_node_jump(x, eps, 1);
+  hertz_average(x, p.torque_patch, le, add(2 | 4));
+  add_node_jump(x, p.torque_patch, 2);
+  const TorsionBubble t = m_->torsion.patch_bubble(x - std::floor(x / le) * le);
+  out.c(3, 3) += t.g;
+  out.rate(3, 3) += t.rate;
 }
+
+void TrackModel::set_torque_patch(double eps) {
+  const double le = layout_.element_length();
+  m_->torsion.tabulate_patch(std::clamp(eps, 0.0, 0.45 * le));
+}
+
+double TrackModel::torque_patch() const { return m_->torsion.patch(); }
 
 const Vector6d& TrackModel::load_compliance_scale() const { return m_->compliance_scale; }
 

@@ -43,6 +43,7 @@ struct RailPoint {
   int element = -1;                        // rail element containing x
   double xi = 0.0;                         // local coordinate of x in it, [0, 1]
   double patch = 0.0;                      // half-length of the load patch [m] (0: a point)
+  double torque_patch = 0.0;               // half-length over which its torque is spread (>= patch)
   int first_node = 0;                      // the nodes first_node, +1, +2 (dofs node-major)
   int dof_count = 2 * kRailNodeDofs;       // dofs[0 .. dof_count) carry weight; the rest are 0
   std::array<int, kRailPointDofs> dofs{};  // layout() indices + dof_offset
@@ -103,8 +104,15 @@ class TrackModel {
   // line load of a Hertz patch of that half-length, 3/(4 patch) (1 - s^2/patch^2) (at most
   // 0.45 element lengths): its nodal loads then change smoothly as it crosses a node
   // (docs/track.md, "A load inside an element").
+  // The torque M_x of a patch load is spread over max(patch, torque_patch()) (set_torque_patch).
   bool rail_point(Rail rail, double x, RailPoint& p, int dof_offset = 0,
                   double patch = 0.0) const noexcept;
+  // Spreads the torque of patch loads over [x - eps, x + eps] with the same Hertz weight
+  // (0: over the load patch; at most 0.45 element lengths are used), with the double-averaged
+  // compliance a distributed torque needs (VlasovElement::patch_compliance, tabulated here;
+  // docs/track.md, "Torque patch"). Call before the hot path.
+  void set_torque_patch(double eps);
+  double torque_patch() const;
 
   // The loaded element's compliance at p (filled by rail_point; for a patch, the point
   // compliance averaged with the patch's line load). Allocation-free.
@@ -137,8 +145,8 @@ class TrackModel {
 
  private:
   // Adds weight x the point interpolation at xi of the element whose first node is node
-  // `slot` of p.
-  void point_h(double xi, int slot, double weight, RailPoint& p) const noexcept;
+  // `slot` of p: its bending rows (parts & 1) and its torsion row (parts & 2).
+  void point_h(double xi, int slot, double weight, RailPoint& p, int parts = 3) const noexcept;
   struct Matrices;
   TrackParams params_;
   TrackLayout layout_;

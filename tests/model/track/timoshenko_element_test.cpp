@@ -471,3 +471,100 @@ TEST_CASE("bubble mass: the bubble's coupling is the held beam's deflection unde
     CHECK_THAT(pt(j), WithinRel(ut(2 * at - 2), 1e-4));
   }
 }
+
+namespace {
+// A torque k(r) = 3/(4 eps) (1 - r^2/eps^2) on [c - eps, c + eps] over a chain of alike bars of
+// length L held at every node (phi = phi' = 0), the twist read with the same weight: each bar
+// meshed with nodes only at the composite-Simpson points of the patch (and its ends), the
+// torque put on those nodes with the Simpson weights. The warping element is exact for nodal
+// loads, so this is the 2D Simpson rule on exact values of the Green's function, computed by
+// a global solve (independent of the static condensation in VlasovElement).
+double nodal_patch_reference(const TorsionSection& s, double len, double c, double eps,
+                             int intervals) {
+  const double h = 2.0 * eps / intervals;
+  double total = 0.0;
+  for (int side = -1; side <= 1; ++side) {
+    const double centre = c - side * len;  // the patch centre in this bar's coordinates
+    std::vector<double> x{0.0}, w{0.0};
+    for (int i = 0; i <= intervals; ++i) {
+      const double xi = centre - eps + i * h;
+      if (!(xi > 1e-12 * len && xi < (1 - 1e-12) * len)) continue;
+      const double r = (xi - centre) / eps;
+      const double simpson = (i == 0 || i == intervals) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      x.push_back(xi);
+      w.push_back(h / 3.0 * simpson * 0.75 / eps * std::max(0.0, 1.0 - r * r));
+    }
+    if (x.size() == 1) continue;
+    x.push_back(len);
+    w.push_back(0.0);
+    const int nn = static_cast<int>(x.size());
+    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(2 * nn, 2 * nn);
+    for (int i = 0; i + 1 < nn; ++i)
+      k.block<4, 4>(2 * i, 2 * i) += VlasovElement(s, x[i + 1] - x[i]).stiffness();
+    const Eigen::MatrixXd kr = reduce(k, {0, 1, 2 * nn - 2, 2 * nn - 1});
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(kr.rows());
+    for (int i = 1; i + 1 < nn; ++i) f(2 * (i - 1)) = w[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd u = kr.ldlt().solve(f);
+    total += f.dot(u);
+  }
+  return total;
+}
+}  // namespace
+
+TEST_CASE("warping torsion patch: the double-averaged compliance of a spread torque") {
+  const TorsionSection s = chn60_torsion();
+  const double len = 0.2;  // the paper cases' rail element
+  const VlasovElement e(s, len);
+  struct Case {
+    double eps, c;
+  };
+  // Inside the element, centred on a node, and straddling a node off-centre (the node on a
+  // Simpson point of 80 intervals).
+  for (const Case k : {Case{0.005, 0.1}, Case{0.005, 0.0}, Case{0.02, 0.1}, Case{0.02, 0.0},
+                       Case{0.02, 0.187}, Case{0.05, 0.03}, Case{0.05, 0.12}}) {
+    const double ref = nodal_patch_reference(s, len, k.c, k.eps, 160);
+    const double coarse = nodal_patch_reference(s, len, k.c, k.eps, 80);
+    const double d = e.patch_compliance(k.c, k.eps);
+    // The point compliance averaged once (the load patch's approximation).
+    double single = 0.0;
+    {
+      const int n = 160;
+      const double h = 2 * k.eps / n;
+      for (int i = 0; i <= n; ++i) {
+        const double xi = k.c - k.eps + i * h, r = (xi - k.c) / k.eps;
+        const double local = xi - std::floor(xi / len) * len;
+        const double simpson = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        single += h / 3.0 * simpson * 0.75 / k.eps * (1.0 - r * r) * e.exact_compliance(local);
+      }
+    }
+    INFO("eps " << k.eps << " c " << k.c << ": D " << d << ", reference " << ref
+                << " (80: " << coarse << "), single average " << single);
+    // The reference's own error: Simpson across the Green's function's third-derivative jump on
+    // the diagonal, O(h^3); 80 against 160 intervals bounds it.
+    const double ref_error = std::abs(ref - coarse);
+    CHECK(ref_error < 2e-6 * ref);
+    // 1e-5: the 8 x 8-point Gauss outer rule on the smooth averaged field, the exact inner
+    // integrals, against a reference good to < 2e-6.
+    CHECK_THAT(d, WithinRel(ref, 1e-5));
+    // The test resolves what the single average misses (O((lambda eps)^2) and the straddled
+    // node): by more than 10x its tolerance where the patch is wide.
+    if (k.eps >= 0.02) CHECK(std::abs(single - ref) > 1e-4 * ref);
+  }
+  // The table: D and its slope by cubic Hermite on >= 256 intervals; rate = dD/dc / 2.
+  VlasovElement t(s, len);
+  t.tabulate_patch(0.02);
+  CHECK(t.patch() == 0.02);
+  const double mid = t.patch_compliance(0.1, 0.02);
+  for (double c : {0.0, 0.004, 0.019, 0.021, 0.05, 0.1, 0.1333, 0.185, 0.2}) {
+    const TorsionBubble b = t.patch_bubble(c);
+    CHECK_THAT(b.g, WithinAbs(t.patch_compliance(c, 0.02), 1e-6 * mid));  // table, 1e-6
+    const double fd = 1e-5;
+    const double slope = (t.patch_compliance(std::min(c + fd, len), 0.02) -
+                          t.patch_compliance(std::max(c - fd, 0.0), 0.02)) /
+                         (std::min(c + fd, len) - std::max(c - fd, 0.0));
+    // 1e-3 of mid / L: the table's slope against a central difference (one-sided at the nodes,
+    // where the slope is zero by symmetry and periodicity).
+    CHECK_THAT(b.dg_da, WithinAbs(c == 0.0 || c == len ? 0.0 : slope, 1e-3 * mid / len));
+    CHECK_THAT(2 * b.rate, WithinRel(b.dg_da, 1e-14));
+  }
+}

@@ -601,6 +601,70 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("track: a torque spread over a patch twists the rail as the finely meshed track",
+          "[track][moving-load]") {
+  // A torque T spread as k(r) = 3/(4 eps) (1 - r^2/eps^2) over eps = 20 mm, its twist read with
+  // the same weight. Reference: the same track meshed at 5 mm and at 2.5 mm (120 and 240
+  // elements per bay), the torque put on the fine nodes with composite-Simpson weights and the
+  // nodal twists averaged with them (the elements are exact for nodal loads); the two meshes
+  // bound the reference's own quadrature error. The coarse track (3 elements per bay) with
+  // set_torque_patch(eps) reads h q + c T with the double-averaged c.
+  const double eps = 0.02, torque = 300.0;
+  auto fine_roll = [&](int per_bay, double x) {
+    const TrackModel t(preset({"sleeper.count=30", "ends.damping_zone_length=2",
+                               "rail.elements_per_bay=" + std::to_string(per_bay)}));
+    const double h = t.layout().element_length();
+    const int n = static_cast<int>(std::lround(2 * eps / h));
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(t.size()), w = Eigen::VectorXd::Zero(t.size());
+    for (int i = 0; i <= n; ++i) {
+      const double xi = x - eps + i * h, r = (xi - x) / eps;
+      const double simpson = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      const int node = static_cast<int>(std::lround(xi / h));
+      const int dof = t.layout().rail_dof(Rail::right, node, RailDof::roll);
+      w(dof) += h / 3.0 * simpson * 0.75 / eps * (1.0 - r * r);
+    }
+    f = torque * w;
+    Eigen::SimplicialLDLT<SparseMatrixD> ldlt(t.stiffness());
+    REQUIRE(ldlt.info() == Eigen::Success);
+    return w.dot(ldlt.solve(f));
+  };
+  auto coarse_roll = [&](double x, double torque_patch, double load_patch) {
+    TrackModel t(preset({"sleeper.count=30", "ends.damping_zone_length=2"}));
+    t.set_torque_patch(torque_patch);
+    RailPoint p;
+    REQUIRE(t.rail_point(Rail::right, x, p, 0, load_patch));
+    Vector6d wrench = Vector6d::Zero();
+    wrench(3) = torque;
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(t.size());
+    TrackModel::add_load(p, wrench, f);
+    Eigen::SimplicialLDLT<SparseMatrixD> ldlt(t.stiffness());
+    REQUIRE(ldlt.info() == Eigen::Success);
+    LoadCompliance lc;
+    t.load_compliance(p, lc);
+    return TrackModel::section(p, ldlt.solve(f))(3) + lc.c(3, 3) * torque;
+  };
+  // Mid-element, straddling a node off-centre, centred on a node (sleeper 14 at 9.0 m; rail
+  // nodes every 0.2 m; all on the fine nodes).
+  for (double x : {9.1, 9.185, 9.2}) {
+    const double ref = fine_roll(240, x), ref_coarse = fine_roll(120, x);
+    const double spread = coarse_roll(x, eps, 0.005);
+    const double single = coarse_roll(x, 0.0, eps);  // the point compliance averaged once
+    INFO("x " << x << ": relative to the reference " << ref << ": 5 mm mesh "
+              << ref_coarse / ref - 1 << ", torque patch " << spread / ref - 1
+              << ", single average " << single / ref - 1);
+    // The reference's quadrature error: the 5 mm and 2.5 mm meshes differ by 2e-6 (measured;
+    // Simpson across the Green's function's third-derivative jump, O(h^3)), so the 2.5 mm one is
+    // good to a few 1e-7.
+    CHECK(std::abs(ref - ref_coarse) < 5e-6 * std::abs(ref));
+    // 2e-6: measured 1.5e-7 .. 2.3e-7 (the element's own twist is 0.45 % of this roll, the double
+    // average's table is good to 1e-6 of the bubble), against a reference good to a few 1e-7.
+    CHECK_THAT(spread, WithinRel(ref, 2e-6));
+    // Averaging the point compliance once is off by 2.2e-5 (mid-element) to 8.9e-5 (over a
+    // node): more than 5x the tolerance, so the test tells the two apart.
+    CHECK(std::abs(single - ref) > 1e-5 * std::abs(ref));
+  }
+}
+
 TEST_CASE("track: the torsion rate is continuous through a node", "[track][moving-load]") {
   // The warping element's bubble is held with its slope at both nodes, so the material rate of
   // a moving torque's own twist, g'(a) / 2, is zero at every node from both sides (the linear
