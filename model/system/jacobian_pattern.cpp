@@ -126,7 +126,12 @@ bool CouplingPattern::sync(const ContactActiveSet& active) {
 ContactJacobianScratch::ContactJacobianScratch(const StateLayout& layout)
     : y(static_cast<std::size_t>(layout.n)),
       base(static_cast<int>(layout.force_rows[0].size())),
-      perturbed(static_cast<int>(layout.force_rows[0].size())) {}
+      perturbed(static_cast<int>(layout.force_rows[0].size())) {
+  const auto rows =
+      static_cast<Eigen::Index>(layout.force_rows[0].size()) + 4 + kRailPointDofs + kRailLoadSize;
+  column.resize(rows);
+  for (auto& c : section) c.resize(rows);
+}
 
 bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet& active,
                       const StateLayout& l, const CouplingPattern& cp, double t,
@@ -151,48 +156,89 @@ bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet&
       for (int i = 0; i < 4; ++i) add(l.s(c) + i, l.s(c) + i, 1.0);
       continue;
     }
-    const auto& vr = l.force_rows[static_cast<std::size_t>(wheel_wheelset(slot_wheel(c)) - 1)];
-    const std::size_t nr = vr.size();
+    const int wheel = slot_wheel(c);
+    const auto& vr = l.force_rows[static_cast<std::size_t>(wheel_wheelset(wheel) - 1)];
+    const auto nr = static_cast<Eigen::Index>(vr.size());
     if (!coupling.evaluate(t, y, c, sc.base)) return false;
+    // The outputs' change (perturbed - base) / h into d: wheelset forces, g, rail forces, the
+    // rail-load rows (-scale wrench).
+    auto difference = [&](double h, Eigen::VectorXd& d) {
+      const auto& f0 = sc.base.wheelset_forces;
+      const auto& f1 = sc.perturbed.wheelset_forces;
+      for (Eigen::Index r = 0; r < nr; ++r) d(r) = (f1(r) - f0(r)) / h;
+      for (int r = 0; r < 4; ++r)
+        d(nr + r) =
+            (sc.perturbed.g[static_cast<std::size_t>(r)] - sc.base.g[static_cast<std::size_t>(r)]) /
+            h;
+      if (!fe_track) return;
+      for (int r = 0; r < kRailPointDofs; ++r)
+        d(nr + 4 + r) = (sc.perturbed.rail_forces[static_cast<std::size_t>(r)] -
+                         sc.base.rail_forces[static_cast<std::size_t>(r)]) /
+                        h;
+      for (int r = 0; r < kRailLoadSize; ++r)
+        d(nr + 4 + kRailPointDofs + r) =
+            -coupling.rail_load_scale(r) *
+            (sc.perturbed.rail_wrench(r + 1) - sc.base.rail_wrench(r + 1)) / h;
+    };
+    // Column col of J from d (F_v = ... - f_c: the force rows take -d).
+    auto write = [&](int col, const Eigen::VectorXd& d) {
+      for (Eigen::Index r = 0; r < nr; ++r) add(l.v(vr[static_cast<std::size_t>(r)]), col, -d(r));
+      for (int r = 0; r < 4; ++r) add(l.s(c) + r, col, d(nr + r));
+      if (!fe_track) return;
+      for (int r = 0; r < kRailPointDofs; ++r)
+        add(l.v(sc.base.rail_dofs[static_cast<std::size_t>(r)]), col, -d(nr + 4 + r));
+      for (int r = 0; r < kRailLoadSize; ++r)
+        add(l.rail_load(wheel) + r, col, d(nr + 4 + kRailPointDofs + r));
+    };
+    // Absolute step 1e-8 (m, rad, m/s): far above the ~1e-10 relative jitter of the Hertz
+    // eccentricity solve, far below the penetration scale 1e-5 m (truncation ~1e-4).
     auto column = [&](int col) {
       const double y0 = y[static_cast<std::size_t>(col)];
-      // Absolute step 1e-8 (m, rad, m/s): far above the ~1e-10 relative jitter of the Hertz
-      // eccentricity solve, far below the penetration scale 1e-5 m (truncation ~1e-4).
       const double h = 1e-8 * std::max(1.0, std::abs(y0));
       sc.y[static_cast<std::size_t>(col)] = y0 + h;
       const bool ok = coupling.evaluate(t, yw, c, sc.perturbed);
       sc.y[static_cast<std::size_t>(col)] = y0;
       if (!ok) return false;
-      const auto& f0 = sc.base.wheelset_forces;
-      const auto& f1 = sc.perturbed.wheelset_forces;
-      for (std::size_t r = 0; r < nr; ++r)
-        add(l.v(vr[r]), col,
-            -(f1(static_cast<Eigen::Index>(r)) - f0(static_cast<Eigen::Index>(r))) / h);
-      for (std::size_t r = 0; r < 4; ++r)
-        add(l.s(c) + static_cast<Index>(r), col, (sc.perturbed.g[r] - sc.base.g[r]) / h);
-      if (fe_track) {
-        for (std::size_t r = 0; r < kRailPointDofs; ++r)
-          add(l.v(sc.base.rail_dofs[r]), col,
-              -(sc.perturbed.rail_forces[r] - sc.base.rail_forces[r]) / h);
-        for (int r = 0; r < kRailLoadSize; ++r)
-          add(l.rail_load(slot_wheel(c)) + r, col,
-              -coupling.rail_load_scale(r) *
-                  (sc.perturbed.rail_wrench(r + 1) - sc.base.rail_wrench(r + 1)) / h);
-      }
+      difference(h, sc.column);
+      write(col, sc.column);
       return true;
     };
     for (int i : vr)
       if (!column(i) || !column(l.v(i))) return false;
     for (int i = 0; i < 4; ++i)
       if (!column(l.s(c) + i)) return false;
-    if (fe_track) {
-      const auto dofs = sc.base.rail_dofs;
-      for (int k = 0; k < sc.base.rail.point.dof_count; ++k) {
-        const int d = dofs[static_cast<std::size_t>(k)];
-        if (!column(d) || !column(l.v(d))) return false;
+    if (!fe_track) continue;
+    // The section columns: pose (v, w, roll, pitch, yaw) and its velocity, step 1e-8.
+    for (int k = 0; k < 10; ++k) {
+      RailSectionOffset offset;
+      const double h = 1e-8;
+      (k < 5 ? offset.pose : offset.rate)[static_cast<std::size_t>(1 + k % 5)] = h;
+      if (!coupling.evaluate(t, y, c, sc.perturbed, WheelRailCoupling::Detail::kForces, &offset))
+        return false;
+      difference(h, sc.section[static_cast<std::size_t>(k)]);
+    }
+    // Rail DOFs: pose = h q, velocity = h v.
+    const RailPoint& point = sc.base.rail.point;
+    for (int i = 0; i < point.dof_count; ++i) {
+      const int d = sc.base.rail_dofs[static_cast<std::size_t>(i)];
+      for (int part = 0; part < 2; ++part) {
+        sc.column.setZero();
+        for (int r = 1; r < 6; ++r)
+          sc.column += point.h(r, i) * sc.section[static_cast<std::size_t>(5 * part + r - 1)];
+        write(part == 0 ? d : l.v(d), sc.column);
       }
-      for (int i = 0; i < kRailLoadSize; ++i)
-        if (!column(l.rail_load(slot_wheel(c)) + i)) return false;
+    }
+    // Rail loads: the unknown x_j = scale_j W_j moves the pose by C(:, j) x_j / scale_j and the
+    // velocity by V rate(:, j) x_j / scale_j.
+    const LoadCompliance& lc = sc.base.rail.compliance;
+    for (int j = 0; j < kRailLoadSize; ++j) {
+      const double inv_scale = 1.0 / coupling.rail_load_scale(j);
+      sc.column.setZero();
+      for (int r = 1; r < 6; ++r)
+        sc.column += inv_scale * (lc.c(r, j + 1) * sc.section[static_cast<std::size_t>(r - 1)] +
+                                  coupling.speed() * lc.rate(r, j + 1) *
+                                      sc.section[static_cast<std::size_t>(5 + r - 1)]);
+      write(l.rail_load(wheel) + j, sc.column);
     }
   }
   return true;

@@ -68,9 +68,16 @@ struct ContactJacobianScratch {
   explicit ContactJacobianScratch(const StateLayout& layout);
   std::vector<double> y;
   ContactEvaluation base, perturbed;
+  // One column of the contact's outputs (wheelset forces, g, rail forces, rail-load rows), and
+  // the ten columns with respect to the rail section's pose and velocity (FE track).
+  Eigen::VectorXd column;
+  std::array<Eigen::VectorXd, 10> section;
 };
 
-// J on the pattern: the linear part plus the forward-difference contact blocks at (t, y).
+// J on the pattern: the linear part plus the forward-difference contact blocks at (t, y). On
+// the FE track a contact sees the rail DOFs and its rail loads only through the section's pose
+// and velocity under the wheel (h q + C W, h v + V rate W), so their columns are the ten
+// section columns times h, C and V rate (10 differences instead of 2 dof_count + 5).
 // False if a contact evaluation failed.
 bool contact_jacobian(const WheelRailCoupling& coupling, const ContactActiveSet& active,
                       const StateLayout& layout, const CouplingPattern& pattern, double t,

@@ -43,7 +43,8 @@ WheelRailCoupling::WheelRailCoupling(const SystemConfig& config, const StateLayo
 }
 
 bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, int wheel,
-                                         RailUnderWheel& out) const {
+                                         RailUnderWheel& out,
+                                         const RailSectionOffset* offset) const {
   const int side = wheel_side(wheel);
   const double x = wheelset_x(wheel_wheelset(wheel), t);
   PlaceCache& place = place_cache_[static_cast<std::size_t>(wheel)];
@@ -100,6 +101,10 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
       pose[r] += out.compliance.c(r, c) * out.load(c);
       rate[r] += speed_ * out.compliance.rate(r, c) * out.load(c);
     }
+  if (offset)
+    for (int r = 1; r < 6; ++r)
+      pose[r] += offset->pose[static_cast<std::size_t>(r)],
+          rate[r] += offset->rate[static_cast<std::size_t>(r)];
   // The contact geometry rotates the rail profile by the torsion tau about the track's x axis
   // (y = z = 0, model/contact/contact_point.cpp); the FE section turns about its own axis at
   // c = (y_c, z_c) = (+-axis.y, axis.z) (z down, rail top at z = 0; docs/track.md, "Rail
@@ -118,7 +123,8 @@ bool WheelRailCoupling::rail_under_wheel(double t, std::span<const double> y, in
 }
 
 bool WheelRailCoupling::evaluate(double t, std::span<const double> y, int slot,
-                                 ContactEvaluation& out, Detail detail) const {
+                                 ContactEvaluation& out, Detail detail,
+                                 const RailSectionOffset* offset) const {
   const int wheel = slot_wheel(slot), side = wheel_side(wheel), ws = wheel_wheelset(wheel);
   const WheelRailPair& pr = pair(wheel);
   const auto& d = layout_.rigid[static_cast<std::size_t>(ws - 1)];
@@ -153,7 +159,7 @@ bool WheelRailCoupling::evaluate(double t, std::span<const double> y, int slot,
   }
   // Rail surface: FE rail section (or rigid rail) + irregularity at the wheelset's position.
   RailUnderWheel& ru = out.rail;
-  if (!rail_under_wheel(t, y, wheel, ru)) return false;
+  if (!rail_under_wheel(t, y, wheel, ru, offset)) return false;
   const RailPose& rail = ru.pose;
   out.pose = pose_vector(WheelsetPose{py, pz, proll, pyaw}, rail);
   const std::size_t sb = static_cast<std::size_t>(layout_.s(slot));

@@ -59,6 +59,13 @@ struct RailUnderWheel {
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // the rail's rotation axis, track frame [m]
 };
 
+// An offset of the FE rail section's pose (v, w, roll, pitch, yaw; index 0 unused) and of its
+// velocity under a wheel, added after the interpolation: the contact Jacobian's columns with
+// respect to the section, from which the chain rule gives those of the rail DOFs and loads.
+struct RailSectionOffset {
+  std::array<double, 6> pose{}, rate{};
+};
+
 // Everything one evaluation of a contact point gives.
 struct ContactEvaluation {
   std::array<double, 4> g{};  // g(q, s)
@@ -92,19 +99,23 @@ class WheelRailCoupling {
   double wheelset_x(int wheelset, double t) const {
     return start_position_ + x_offset_[static_cast<std::size_t>(wheelset - 1)] + speed_ * t;
   }
+  double speed() const { return speed_; }
   // Its x on the FE track (from the track's node 0, which a moving window moves).
   double wheelset_track_x(int wheelset, double t) const {
     return wheelset_x(wheelset, t) - window_.origin();
   }
   // The rail under wheel w at (t, y); false if the wheel lies outside the FE rail.
-  bool rail_under_wheel(double t, std::span<const double> y, int wheel, RailUnderWheel& out) const;
+  bool rail_under_wheel(double t, std::span<const double> y, int wheel, RailUnderWheel& out,
+                        const RailSectionOffset* offset = nullptr) const;
   // What an evaluation computes: everything (forces, loads), or the geometry only (g, the
   // contact point, gap, conformity, positions: what the root functions and the active-set
   // rules read; state's forces, creepages and C_H are then 0).
   enum class Detail { kForces, kGeometry };
   // Contact slot c at (t, y) with its current s (y[s0 + 4 c ..]); false outside the domain.
+  // offset (FE track): the rail section's pose and velocity moved by it (the Jacobian's
+  // section columns).
   bool evaluate(double t, std::span<const double> y, int slot, ContactEvaluation& out,
-                Detail detail = Detail::kForces) const;
+                Detail detail = Detail::kForces, const RailSectionOffset* offset = nullptr) const;
 
   const WheelsetGeometry& geometry() const { return geometry_; }
   const WheelRailPair& pair(int wheel) const {
