@@ -109,15 +109,21 @@ void install_pattern(CallbackData& d, SUNMatrix J) {
   d.revision = d.system->pattern_revision();
 }
 
+// IDA zeroes J before every Jacobian call; SUNMatZero_Sparse clears the index arrays too, which
+// then had to be copied back from the pattern (2 % of a Model IV run). The pattern is fixed
+// between install_pattern() calls, so the sparse matrices zero their values only.
+int zero_values_only(SUNMatrix a) {
+  std::fill_n(SM_DATA_S(a), SM_NNZ_S(a), 0.0);
+  return SUNMAT_SUCCESS;
+}
+
 // J = dF/dy + cj dF/dy' into J: the model's analytic values or coloured finite differences.
 bool evaluate_jacobian(CallbackData& d, double t, double cj, N_Vector yy, N_Vector yp, N_Vector rr,
                        SUNMatrix J, N_Vector tmp) {
   d.system->prepare_jacobian(t, cview(yy));
   if (d.system->pattern_revision() != d.revision) install_pattern(d, J);
   const auto& p = d.system->jacobian_pattern();
-  // IDA zeroes J before this call, and SUNMatZero_Sparse clears the index arrays too: copy
-  // the (unchanged) pattern back, O(nnz) memcpy.
-  if (!d.dense) sundials::restore_sparse_pattern(p, J);
+  // IDA zeroed the values (zero_values_only: the index arrays hold the pattern).
   std::span<double> values =
       d.dense ? std::span<double>(d.values)
               : std::span<double>(SM_DATA_S(J), static_cast<std::size_t>(p.nnz()));
@@ -446,6 +452,7 @@ class IdaStepper final : public sundials::SundialsStepper {
     if (use_reduced) {
       ls_.A = sun::Matrix(SUNSparseMatrix(sn_, sn_, nnz, CSC_MAT, ctx_));
       if (!ls_.A) throw std::runtime_error("SUNSparseMatrix failed");
+      ls_.A.get()->ops->zero = zero_values_only;
       ls_.reduced = std::make_unique<ReducedKlu>(ctx_, n_, m2, &d_.cb.guard);
       d_.reduced = ls_.reduced.get();
     } else if (d_.dense) {
@@ -455,6 +462,7 @@ class IdaStepper final : public sundials::SundialsStepper {
     } else {
       ls_.A = sun::Matrix(SUNSparseMatrix(sn_, sn_, nnz, CSC_MAT, ctx_));
       if (!ls_.A) throw std::runtime_error("SUNSparseMatrix failed");
+      ls_.A.get()->ops->zero = zero_values_only;
       ls_.inner = sun::LinearSolver(SUNLinSol_KLU(y_, ls_.A, ctx_));
       // AMD on A + A^T suits IDA's structurally near-symmetric iteration matrix: measured 2.0
       // vs 2.8 ms per solve (COLAMD, the default) on the 17k-unknown paper sleeper case.

@@ -55,14 +55,17 @@ struct ReducedKlu::Impl {
 
   // Numeric factorisation. R = cj M + C + K / cj changes character with cj (mass- or
   // stiffness-dominated), so pivots chosen at one cj can be poor at another: KLU's refactor
-  // (same pivots) is used while cj stays within a factor 2 of the cj of the last pivoting
-  // factorisation and KLU's cheap reciprocal condition estimate (min/max |U_ii|) stays above
-  // eps^(2/3); otherwise R is factorised afresh with pivoting. Measured on the paper's sleeper
-  // case started from rest: SUNDIALS' policy (re-pivot only if condest also exceeds
-  // eps^(-2/3)) kept pivots that stalled Newton at t = 1.6 ms (tests/solvers/reduced_klu_test).
+  // (same pivots) is used while cj stays within a factor kPivotRatio of the cj of the last
+  // pivoting factorisation and KLU's cheap reciprocal condition estimate (min/max |U_ii|) stays
+  // above eps^(2/3); otherwise R is factorised afresh with pivoting. Measured on the paper's
+  // sleeper case started from rest: SUNDIALS' policy (re-pivot only if condest also exceeds
+  // eps^(-2/3)) kept pivots that stalled Newton at t = 1.6 ms (tests/solvers/reduced_klu_test);
+  // a factor 16 instead of 2 re-pivots 6 instead of 203 times per 0.49 s of the Model IV
+  // sleeper case (1.4 % more Newton iterations, 11 % less CPU time; docs/track-window.md).
+  static constexpr double kPivotRatio = 16.0;
   int factorise(double cj) {
     const double ratio = cj_pivots > 0.0 ? cj / cj_pivots : 0.0;
-    if (numeric && ratio > 0.5 && ratio < 2.0) {
+    if (numeric && ratio > 1.0 / kPivotRatio && ratio < kPivotRatio) {
       if (klu_l_refactor(r_col.data(), r_row.data(), r_val.data(), symbolic, numeric, &common) &&
           klu_l_rcond(symbolic, numeric, &common) && common.rcond > kMinRcond)
         return SUNLS_SUCCESS;

@@ -8,7 +8,7 @@
 //   J_sq dq + J_sv dv + J_ss ds = b_s               = b_v - J_vq b_q / cj   (same for s),
 //
 // KLU (Davis & Palamadai Natarajan, ACM TOMS 37 (2010) 36) is called directly: pivots are
-// chosen afresh when cj has moved by a factor 2 since they were chosen (see factorise()).
+// chosen afresh when cj has moved by a factor 16 since they were chosen (see factorise()).
 //
 // and KLU factorises the reduced matrix R = J_{(v,s),(v,s)} + J_{(v,s),q} / cj of order n - m
 // instead of J of order n: on the coupled model R has the pattern of the structural matrices
