@@ -110,7 +110,7 @@ void install_pattern(CallbackData& d, SUNMatrix J) {
 }
 
 // IDA zeroes J before every Jacobian call; SUNMatZero_Sparse clears the index arrays too, which
-// then had to be copied back from the pattern (2 % of a Model IV run). The pattern is fixed
+// then had to be copied back from the pattern (1.5 % of a Model IV profile). The pattern is fixed
 // between install_pattern() calls, so the sparse matrices zero their values only.
 int zero_values_only(SUNMatrix a) {
   std::fill_n(SM_DATA_S(a), SM_NNZ_S(a), 0.0);
