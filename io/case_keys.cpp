@@ -442,8 +442,8 @@ void contact_keys(Table& t) {
            "rail elements are used)");
   t.number("contact.rail_torque_patch", "m", def(c.rail_torque_patch), ge(0),
            "FE track: half-length over which the torque of that load is spread, with the "
-           "double-averaged compliance (below rail_load_patch: the load patch; at most 0.45 "
-           "rail elements are used)");
+           "double-averaged compliance (at least rail_load_patch; with rail_load_patch = 0 the "
+           "torque stays a point too; at most 0.45 rail elements are used)");
   t.number("contact.youngs_modulus", "Pa", def(c.youngs_modulus), gt(0),
            "Young's modulus of wheel and rail steel");
   t.number("contact.poisson_ratio", "1", def(c.poisson_ratio), open(0, 0.5),
