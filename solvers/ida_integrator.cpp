@@ -449,10 +449,14 @@ class IdaStepper final : public sundials::SundialsStepper {
     const bool use_reduced = reducible && (o_.linear_solver == LinearSolverKind::KluReduced ||
                                            o_.linear_solver == LinearSolverKind::Auto);
     const auto nnz = std::max<sunindextype>(pattern.nnz(), 1);
+    auto sparse_matrix = [&] {
+      sun::Matrix a(SUNSparseMatrix(sn_, sn_, nnz, CSC_MAT, ctx_));
+      if (!a) throw std::runtime_error("SUNSparseMatrix failed");
+      a.get()->ops->zero = zero_values_only;
+      return a;
+    };
     if (use_reduced) {
-      ls_.A = sun::Matrix(SUNSparseMatrix(sn_, sn_, nnz, CSC_MAT, ctx_));
-      if (!ls_.A) throw std::runtime_error("SUNSparseMatrix failed");
-      ls_.A.get()->ops->zero = zero_values_only;
+      ls_.A = sparse_matrix();
       ls_.reduced = std::make_unique<ReducedKlu>(ctx_, n_, m2, &d_.cb.guard);
       d_.reduced = ls_.reduced.get();
     } else if (d_.dense) {
@@ -460,9 +464,7 @@ class IdaStepper final : public sundials::SundialsStepper {
       if (!ls_.A) throw std::runtime_error("SUNDenseMatrix failed");
       ls_.inner = sun::LinearSolver(SUNLinSol_Dense(y_, ls_.A, ctx_));
     } else {
-      ls_.A = sun::Matrix(SUNSparseMatrix(sn_, sn_, nnz, CSC_MAT, ctx_));
-      if (!ls_.A) throw std::runtime_error("SUNSparseMatrix failed");
-      ls_.A.get()->ops->zero = zero_values_only;
+      ls_.A = sparse_matrix();
       ls_.inner = sun::LinearSolver(SUNLinSol_KLU(y_, ls_.A, ctx_));
       // AMD on A + A^T suits IDA's structurally near-symmetric iteration matrix: measured 2.0
       // vs 2.8 ms per solve (COLAMD, the default) on the 17k-unknown paper sleeper case.

@@ -53,22 +53,44 @@ Eigen::Matrix4d timoshenko_stiffness(const BeamPlane& p, double length) {
 
 namespace {
 
-// 4-point Gauss-Legendre on [0, 1]: abscissae and weights.
-struct Gauss4 {
-  std::array<double, 4> x, w;
-  Gauss4() {
+// Gauss-Legendre abscissae and weights on [0, 1].
+template <int N>
+struct GaussRule {
+  std::array<double, N> x, w;
+};
+const GaussRule<4>& gauss4() {
+  static const GaussRule<4> r = [] {
     const double a = std::sqrt(3.0 / 7.0 - 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
     const double b = std::sqrt(3.0 / 7.0 + 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
     const double wa = (18.0 + std::sqrt(30.0)) / 36.0, wb = (18.0 - std::sqrt(30.0)) / 36.0;
-    x = {0.5 * (1 - b), 0.5 * (1 - a), 0.5 * (1 + a), 0.5 * (1 + b)};
-    w = {0.5 * wb, 0.5 * wa, 0.5 * wa, 0.5 * wb};
-  }
-};
+    GaussRule<4> g;
+    g.x = {0.5 * (1 - b), 0.5 * (1 - a), 0.5 * (1 + a), 0.5 * (1 + b)};
+    g.w = {0.5 * wb, 0.5 * wa, 0.5 * wa, 0.5 * wb};
+    return g;
+  }();
+  return r;
+}
+const GaussRule<8>& gauss8() {
+  static const GaussRule<8> r = [] {
+    // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
+    const double xs[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                          0.9602898564975363};
+    const double ws[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                          0.1012285362903763};
+    GaussRule<8> g{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      g.x[3 - i] = 0.5 * (1.0 - xs[i]), g.w[3 - i] = 0.5 * ws[i];
+      g.x[4 + i] = 0.5 * (1.0 + xs[i]), g.w[4 + i] = 0.5 * ws[i];
+    }
+    return g;
+  }();
+  return r;
+}
 
 }  // namespace
 
 Eigen::Matrix4d timoshenko_mass(const BeamPlane& p, double length) {
-  static const Gauss4 gauss;
+  const GaussRule<4>& gauss = gauss4();
   const double phi = shear_parameter(p, length);
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
   Eigen::Vector4d nw, nt;
@@ -207,6 +229,30 @@ void basis_shape(bool hermite, const Eigen::Matrix4d& coeff, double mu, double l
   dn_dx.noalias() = coeff.transpose() * dv / l;
 }
 
+// A unit torque at a on the bar of length l held at both nodes: the exact sub-elements [0, a]
+// and [a, l] and the twist and twist rate u at a (static condensation of a node at a). The
+// field of piece 0 ([0, a]) or 1 ([a, l]) at its local coordinate xi is twist(piece, xi).
+struct HeldTorque {
+  double a, l, lambda;
+  VlasovBasis left, right;
+  Eigen::Vector2d u;
+  HeldTorque(const TorsionSection& s, double lambda_, double a_, double l_)
+      : a(a_), l(l_), lambda(lambda_), left(vlasov_basis(s, a_)), right(vlasov_basis(s, l_ - a_)) {
+    const Eigen::Matrix2d k = left.k.block<2, 2>(2, 2) + right.k.block<2, 2>(0, 0);
+    u = k.inverse().col(0);
+  }
+  // The twist (and, if wanted, its rate) at local xi of a piece.
+  double twist(int piece, double xi, double* rate = nullptr) const {
+    const VlasovBasis& b = piece == 0 ? left : right;
+    const double len = piece == 0 ? a : l - a;
+    const int c = piece == 0 ? 2 : 0;  // the piece's DOFs at the load point
+    Eigen::Vector4d n, dn;
+    basis_shape(b.hermite, b.coeff, lambda * len, len, xi, n, dn);
+    if (rate) *rate = dn(c) * u(0) + dn(c + 1) * u(1);
+    return n(c) * u(0) + n(c + 1) * u(1);
+  }
+};
+
 }  // namespace
 
 Eigen::Matrix<double, 4, 2> bending_bubble_mass(const BeamPlane& p, double length, double a) {
@@ -214,7 +260,7 @@ Eigen::Matrix<double, 4, 2> bending_bubble_mass(const BeamPlane& p, double lengt
   a = std::clamp(a, 1e-6 * l, (1.0 - 1e-6) * l);
   const double b = l - a, phi = shear_parameter(p, l);
   const double phi1 = shear_parameter(p, a), phi2 = shear_parameter(p, b);
-  static const Gauss4 gauss;
+  const GaussRule<4>& gauss = gauss4();
   // Sub-element [0, a] carries the bubble through its node-b DOFs, [a, L] through its node-a
   // DOFs (the condensed node at a): fields [w; theta] = H_i(x) [w_a; theta_a].
   Eigen::Matrix<double, 4, 2> acc = Eigen::Matrix<double, 4, 2>::Zero();
@@ -269,25 +315,19 @@ double VlasovElement::exact_compliance(double a) const {
 Eigen::Vector4d VlasovElement::bubble_mass(double a) const {
   const double l = length_;
   a = std::clamp(a, 1e-6 * l, (1.0 - 1e-6) * l);
-  const double b = l - a;
-  const VlasovBasis b1 = vlasov_basis(s_, a), b2 = vlasov_basis(s_, b);
-  const Eigen::Matrix2d k = b1.k.block<2, 2>(2, 2) + b2.k.block<2, 2>(0, 0);
-  const Eigen::Vector2d u = k.inverse().col(0);  // [phi; phi'] at a under a unit torque
-  static const Gauss4 gauss;
+  const HeldTorque held(s_, lambda_, a, l);
+  const GaussRule<4>& gauss = gauss4();
   constexpr int panels = 4;  // composite rule: the exponential basis is not a polynomial
-  Eigen::Vector4d acc = Eigen::Vector4d::Zero(), n, dn, sn, sdn;
+  Eigen::Vector4d acc = Eigen::Vector4d::Zero(), n, dn;
   for (int piece = 0; piece < 2; ++piece) {
-    const VlasovBasis& sb = piece == 0 ? b1 : b2;
-    const double len = piece == 0 ? a : b, x0 = piece == 0 ? 0.0 : a;
-    const int c = piece == 0 ? 2 : 0;
+    const double len = piece == 0 ? a : l - a, x0 = piece == 0 ? 0.0 : a;
     for (int pnl = 0; pnl < panels; ++pnl)
       for (int g = 0; g < 4; ++g) {
         const double xi = (pnl + gauss.x[g]) / panels, x = x0 + xi * len;
         const double wgt = gauss.w[g] * len / panels;
         shape(x / l, n, dn);
-        basis_shape(sb.hermite, sb.coeff, lambda_ * len, len, xi, sn, sdn);
-        const double phi = sn(c) * u(0) + sn(c + 1) * u(1);
-        const double dphi = sdn(c) * u(0) + sdn(c + 1) * u(1);
+        double dphi = 0.0;
+        const double phi = held.twist(piece, xi, &dphi);
         acc += wgt * (s_.rho_ip * phi * n + s_.rho_iw * dphi * dn);
       }
   }
@@ -316,27 +356,6 @@ TorsionBubble hermite_table(const std::vector<double>& g, const std::vector<doub
   return out;
 }
 
-// Gauss-Legendre nodes and weights on [0, 1].
-template <int N>
-struct GaussRule {
-  double x[N], w[N];
-};
-const GaussRule<8>& gauss8() {
-  static const GaussRule<8> r = [] {
-    // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
-    const double xs[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                          0.9602898564975363};
-    const double ws[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                          0.1012285362903763};
-    GaussRule<8> g{};
-    for (int i = 0; i < 4; ++i) {
-      g.x[3 - i] = 0.5 * (1.0 - xs[i]), g.w[3 - i] = 0.5 * ws[i];
-      g.x[4 + i] = 0.5 * (1.0 + xs[i]), g.w[4 + i] = 0.5 * ws[i];
-    }
-    return g;
-  }();
-  return r;
-}
 }  // namespace
 
 TorsionBubble VlasovElement::bubble(double a) const noexcept {
@@ -358,10 +377,7 @@ double VlasovElement::patch_compliance(double c, double eps) const {
     for (int j = 0; j < 8; ++j) {
       const double s = lo + (hi - lo) * g.x[j], ws = (hi - lo) * g.w[j] * kernel(s - centre);
       if (!(s > 1e-9 * l && s < (1 - 1e-9) * l)) continue;
-      const VlasovBasis b1 = vlasov_basis(s_, s), b2 = vlasov_basis(s_, l - s);
-      const Eigen::Matrix2d k = b1.k.block<2, 2>(2, 2) + b2.k.block<2, 2>(0, 0);
-      const Eigen::Vector2d u = k.inverse().col(0);
-      Eigen::Vector4d n, dn;
+      const HeldTorque held(s_, lambda_, s, l);
       double inner = 0.0;
       // [lo, s] on the sub-element [0, s], [s, hi] on [s, L]: smooth integrands.
       for (int piece = 0; piece < 2; ++piece) {
@@ -369,13 +385,7 @@ double VlasovElement::patch_compliance(double c, double eps) const {
         if (!(b > a)) continue;
         for (int i = 0; i < 8; ++i) {
           const double r = a + (b - a) * g.x[i], wr = (b - a) * g.w[i] * kernel(r - centre);
-          if (piece == 0) {
-            basis_shape(b1.hermite, b1.coeff, lambda_ * s, s, r / s, n, dn);
-            inner += wr * (n(2) * u(0) + n(3) * u(1));
-          } else {
-            basis_shape(b2.hermite, b2.coeff, lambda_ * (l - s), l - s, (r - s) / (l - s), n, dn);
-            inner += wr * (n(0) * u(0) + n(1) * u(1));
-          }
+          inner += wr * held.twist(piece, piece == 0 ? r / s : (r - s) / (l - s));
         }
       }
       total += ws * inner;

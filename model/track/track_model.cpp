@@ -309,7 +309,7 @@ void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p,
   const int o = slot * kRailNodeDofs;  // the element's first node in p
   const std::array<int, 4> lat{o + y, o + ty, o + b + y, o + b + ty},
       vert{o + z, o + tz, o + b + z, o + b + tz};
-  for (int k = 0; k < 4 && (parts & 1); ++k) {
+  for (int k = 0; k < 4 && (parts & kBendingRows); ++k) {
     p.h(1, lat[k]) += weight * nwl(k);   // v
     p.h(2, vert[k]) += weight * nwv(k);  // w
     p.h(4, vert[k]) -= weight * ntv(k);  // pitch = -dw/dx (rotation about y, z down)
@@ -319,7 +319,7 @@ void TrackModel::point_h(double xi, int slot, double weight, RailPoint& p,
     p.dh_dx(4, vert[k]) -= weight * dtv(k);
     p.dh_dx(5, lat[k]) += weight * dtl(k);
   }
-  if (!(parts & 2)) return;
+  if (!(parts & kTorsionRow)) return;
   constexpr int twist = static_cast<int>(RailDof::droll_dx);
   Eigen::Vector4d nr, dnr;
   m_->torsion.shape(xi, nr, dnr);
@@ -384,10 +384,10 @@ bool TrackModel::rail_point(Rail rail, double x, RailPoint& p, int dof_offset,
     });
   };
   if (p.torque_patch == p.patch) {
-    average(p.patch, 3);
+    average(p.patch, kAllRows);
   } else {
-    average(p.patch, 1);
-    average(p.torque_patch, 2);
+    average(p.patch, kBendingRows);
+    average(p.torque_patch, kTorsionRow);
   }
   return true;
 }
@@ -422,8 +422,11 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
       out.inertia(tor[k], 3) += weight * t(k);
     }
   };
+  // parts: kBendingRows, kTorsionRow, and kTabledTorsion when the torsion compliance comes from
+  // the torque patch's table (added once below, not per point).
+  constexpr int kTabledTorsion = 4;
   auto add_at = [&](double a, double weight, int element, int parts) {
-    if (parts & 1) {
+    if (parts & kBendingRows) {
       add_inertia(element, weight, m_->inertia_vertical.second(a), m_->inertia_lateral.second(a),
                   Eigen::Vector4d::Zero());
       auto plane = [&](const BeamPlane& bp, int rw, int rt, double sign) {
@@ -439,10 +442,11 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
       plane(m_->vertical, 2, 4, -1.0);
       plane(m_->lateral, 1, 5, 1.0);
     }
-    if (parts & 2) {
+    if (parts & kTorsionRow) {
       const Eigen::Matrix<double, 4, 2> none = Eigen::Matrix<double, 4, 2>::Zero();
       add_inertia(element, weight, none, none, m_->inertia_torsion.second(a));
-      if (!(parts & 4)) {  // the point compliance, averaged (the load patch's approximation)
+      if (!(parts &
+            kTabledTorsion)) {  // the point compliance, averaged (the load patch's approximation)
         const TorsionBubble t = m_->torsion.bubble(a);
         out.c(3, 3) += weight * t.g;
         out.rate(3, 3) += weight * t.rate;
@@ -458,7 +462,7 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
     const double w = 0.75 / eps * (1.0 - s * s / (eps * eps));
     const Eigen::Matrix<double, 4, 2> none = Eigen::Matrix<double, 4, 2>::Zero();
     const Eigen::Vector4d no_torsion = Eigen::Vector4d::Zero();
-    const bool bend = parts & 1, tors = parts & 2;
+    const bool bend = parts & kBendingRows, tors = parts & kTorsionRow;
     add_inertia(near, w, bend ? m_->inertia_vertical.d1_start : none,
                 bend ? m_->inertia_lateral.d1_start : none,
                 tors ? m_->inertia_torsion.d1_start : no_torsion);
@@ -468,7 +472,7 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
   };
   const double x = (p.element + p.xi) * le, eps = p.patch;
   if (eps == 0.0) {
-    add_at(p.xi * le, 1.0, p.element, 3);
+    add_at(p.xi * le, 1.0, p.element, kAllRows);
     return;
   }
   // A patch load: the point quantities averaged with the patch's line load (the elements
@@ -480,14 +484,14 @@ void TrackModel::load_compliance(const RailPoint& p, LoadCompliance& out) const 
     return [&, parts](double a, double w, int element) { add_at(a, w, element, parts); };
   };
   if (!wide_torque) {
-    hertz_average(x, eps, le, add(3));
-    add_node_jump(x, eps, 3);
+    hertz_average(x, eps, le, add(kAllRows));
+    add_node_jump(x, eps, kAllRows);
     return;
   }
-  hertz_average(x, eps, le, add(1));
-  add_node_jump(x, eps, 1);
-  hertz_average(x, p.torque_patch, le, add(2 | 4));
-  add_node_jump(x, p.torque_patch, 2);
+  hertz_average(x, eps, le, add(kBendingRows));
+  add_node_jump(x, eps, kBendingRows);
+  hertz_average(x, p.torque_patch, le, add(kTorsionRow | kTabledTorsion));
+  add_node_jump(x, p.torque_patch, kTorsionRow);
   const TorsionBubble t = m_->torsion.patch_bubble(x - std::floor(x / le) * le);
   out.c(3, 3) += t.g;
   out.rate(3, 3) += t.rate;

@@ -144,9 +144,13 @@ class TrackModel {
   std::vector<int> end_zone_dofs() const;
 
  private:
+  // Which parts of a rail point's interpolation (or compliance) a call adds: the bending rows,
+  // the torsion row.
+  static constexpr int kBendingRows = 1, kTorsionRow = 2, kAllRows = kBendingRows | kTorsionRow;
   // Adds weight x the point interpolation at xi of the element whose first node is node
-  // `slot` of p: its bending rows (parts & 1) and its torsion row (parts & 2).
-  void point_h(double xi, int slot, double weight, RailPoint& p, int parts = 3) const noexcept;
+  // `slot` of p: the rows in `parts`.
+  void point_h(double xi, int slot, double weight, RailPoint& p,
+               int parts = kAllRows) const noexcept;
   struct Matrices;
   TrackParams params_;
   TrackLayout layout_;
